@@ -1,0 +1,61 @@
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "env/env.hpp"
+#include "env/thread_pool.hpp"
+
+namespace ffr {
+
+/// B environments stepped together, for learners: observations, actions and rewards of
+/// all modules of all worlds live in contiguous row-major buffers (world-major, then
+/// module), so one forward pass serves everything. Worlds are sharded over a fixed pool
+/// of threads; each world's episodes are seeded by (run seed, world, episode), so results
+/// are bit-identical whatever the thread count. A world whose episode ends is reset at
+/// once: done(b) says so for one step and final_metrics(b) keeps the finished figures.
+class BatchEnv {
+ public:
+  BatchEnv(std::shared_ptr<const Task> task, const EnvSettings& settings, int worlds,
+           int threads, std::uint64_t seed);
+
+  int worlds() const { return static_cast<int>(envs_.size()); }
+  int modules() const { return modules_; }
+  int observation_size() const { return observation_size_; }
+  int agents() const { return worlds() * modules_; }
+
+  /// Resets every world to its first episode.
+  void reset();
+  /// `actions`: agents() x 3.
+  void step(std::span<const float> actions);
+
+  std::span<const float> observations() const { return observations_; }
+  std::span<const float> rewards() const { return rewards_; }
+  std::span<const float> mean_field_rewards() const { return mean_field_rewards_; }
+  std::span<const float> global_rewards() const { return global_rewards_; }
+  std::span<const std::uint8_t> dones() const { return dones_; }
+  std::span<const std::uint8_t> truncations() const { return truncations_; }
+  const EpisodeMetrics& final_metrics(int world) const { return final_metrics_[world]; }
+  /// Episodes finished so far, over all worlds.
+  std::int64_t episodes_finished() const { return episodes_finished_; }
+
+  Env& env(int world) { return envs_[world]; }
+  const Env& env(int world) const { return envs_[world]; }
+
+ private:
+  void step_world(int b, std::span<const float> actions);
+
+  int modules_;
+  int observation_size_;
+  std::uint64_t seed_;
+  std::vector<Env> envs_;
+  std::vector<std::uint64_t> episode_index_;
+  std::vector<float> observations_, rewards_, mean_field_rewards_, global_rewards_;
+  std::vector<std::uint8_t> dones_, truncations_;
+  std::vector<EpisodeMetrics> final_metrics_;
+  std::int64_t episodes_finished_ = 0;
+  ThreadPool pool_;
+};
+
+}  // namespace ffr

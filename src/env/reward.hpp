@@ -1,0 +1,33 @@
+#pragma once
+#include <span>
+
+#include "env/configuration.hpp"
+#include "env/graph.hpp"
+#include "env/settings.hpp"
+
+namespace ffr {
+
+/// Topological reward (2) of module i: the decrease of its link mismatch with the target
+/// over the last step, normalised by its mismatch at the start (at least 1).
+double topological_reward(const LinkGraph& before, const LinkGraph& after, const LinkGraph& target,
+                          const LinkGraph& initial, int i);
+
+/// Geometric reward (3): displacement projected on the direction to the goal; 0 when the
+/// module was within 1e-6 of its goal.
+double geometric_reward(const Vec2& before, const Vec2& after, const Vec2& goal);
+
+/// Writes the individual rewards (1) and mean-field rewards (5) of all modules and
+/// returns the global reward R^G. Neighbourhoods use the true positions after the step.
+double write_rewards(const LinkGraph& links_before, const LinkGraph& links_after,
+                     const LinkGraph& target, const LinkGraph& initial,
+                     std::span<const Vec2> positions_before, std::span<const Vec2> positions_after,
+                     std::span<const Vec2> goals, const RewardSettings& settings,
+                     double sensing_radius, std::span<float> rewards,
+                     std::span<float> mean_field_rewards);
+
+/// Altruism reward (6): R^AS = R + alpha R^MF.
+inline double altruism_reward(double reward, double mean_field_reward, double alpha) {
+  return reward + alpha * mean_field_reward;
+}
+
+}  // namespace ffr

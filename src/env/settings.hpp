@@ -1,0 +1,99 @@
+#pragma once
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace ffr {
+
+/// Physics and latching (SPEC §1). Lengths in module diameters, time in seconds.
+struct WorldSettings {
+  double radius = 0.5;
+  double mass = 1.0;
+  double linear_damping = 2.0;  ///< ground friction as linear damping, 1/s
+  /// Motor force cap. With the damping above, F = c v_max / (1 - exp(-0.2 c)) brings a free
+  /// module from rest to v_max in 0.2 s.
+  double f_max = 6.07;
+  double v_max = 1.0;  ///< speed cap, clamped after every substep
+  double dt = 0.1;     ///< control step
+  int substeps = 4;
+  int velocity_iterations = 8;
+  int position_iterations = 3;
+  double c_tol = 0.05;           ///< touching: centre distance <= 2r + c_tol
+  double module_friction = 0.0;  ///< Coulomb friction between module shells
+};
+
+/// Optional faults (SPEC §1), all off by default.
+struct FaultSettings {
+  double latch_break_force = 0.0;  ///< a latch breaks above this joint force; 0 = never
+  int dead_motor_module = -1;      ///< module whose motor fails; -1 = none
+  int dead_motor_step = 0;         ///< control step at which it fails
+  double sensor_noise = 0.0;       ///< std. dev. of Gaussian noise on sensed positions
+  double message_loss = 0.0;       ///< probability that a termination message is lost
+};
+
+/// Which task to run (SPEC §2).
+struct TaskSettings {
+  std::string name = "r2t";  ///< a named task (r2t, r2a, r2phi) or "custom"
+  std::string start;         ///< custom: a built-in shape name or a shape file
+  std::string target;
+  int modules = 12;
+  double jitter = 0.02;       ///< start positions jittered uniformly by up to this much
+  bool center_target = true;  ///< place the target centroid on the start centroid
+};
+
+/// Observation (SPEC §3).
+struct ObservationSettings {
+  double sensing_radius = 3.0;
+  int neighbours = 8;
+};
+
+/// Reward coefficients of equation (1).
+struct RewardSettings {
+  double c_p = 1.0;
+  double c_q = 1.0;
+  double c_t = 0.01;
+};
+
+/// Conflict detection (SPEC §5).
+struct ConflictSettings {
+  double collision_speed = 0.5;  ///< closing-speed threshold as a fraction of v_max
+};
+
+/// Episode length and termination (SPEC §6-7).
+struct EpisodeSettings {
+  int t_max = 300;
+  std::string termination = "distributed";  ///< distributed | global | fixed
+  int fixed_steps = 300;                    ///< episode length for "fixed"
+  double tau = 0.25;                        ///< "at target" distance
+};
+
+/// Every environment setting. Each field is a config-file key (section.field) and can be
+/// overridden from the command line.
+struct EnvSettings {
+  WorldSettings world;
+  FaultSettings faults;
+  TaskSettings task;
+  ObservationSettings observation;
+  RewardSettings reward;
+  ConflictSettings conflicts;
+  EpisodeSettings episode;
+};
+
+/// Throws Error naming the first out-of-range setting.
+void validate(const EnvSettings& settings);
+
+void to_json(nlohmann::json& j, const EnvSettings& s);
+/// Strict: unknown keys and wrongly typed values are errors naming the key.
+void from_json(const nlohmann::json& j, EnvSettings& s);
+
+/// Applies "section.key=value" overrides to a JSON settings document. The value is parsed
+/// as JSON when it can be (numbers, true/false), else taken as a string. Throws Error on
+/// an unknown key or a malformed override.
+void apply_overrides(nlohmann::json& settings, const std::vector<std::string>& overrides);
+
+/// Settings from an optional JSON file (empty path: defaults), then overrides, then
+/// validation. Errors name the file or the key.
+EnvSettings load_env_settings(const std::string& path, const std::vector<std::string>& overrides);
+
+}  // namespace ffr

@@ -1,0 +1,41 @@
+#pragma once
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "env/configuration.hpp"
+#include "env/graph.hpp"
+#include "env/settings.hpp"
+
+namespace ffr {
+
+/// A reconfiguration task (SPEC §2): start and target configurations and the assignment
+/// of target slots to modules, with everything a module needs to know about its goal.
+struct Task {
+  std::string name;
+  Configuration start;
+  Configuration target;               ///< placed (centroid on the start's when asked)
+  std::vector<int> slot_of_module;    ///< Hungarian assignment, minimum total squared distance
+  std::vector<Vec2> goal;             ///< P_i^G: the position of module i's slot
+  std::vector<int> target_parent;     ///< module i's target parent, kNoParent for a root slot
+  LinkGraph target_links;             ///< l^G over module indices
+
+  int size() const { return start.size(); }
+};
+
+/// The named tasks and the shapes they join: r2t, r2a, r2phi.
+struct NamedTask {
+  std::string_view name;
+  std::string_view start;
+  std::string_view target;
+};
+std::span<const NamedTask> named_tasks();
+
+/// Builds a task from two configurations of equal size; throws Error on a size mismatch.
+Task make_task(std::string name, Configuration start, Configuration target, bool center_target);
+
+/// The task that TaskSettings describe (a named task, or custom start/target shapes).
+Task make_task(const TaskSettings& settings, double radius);
+
+}  // namespace ffr
