@@ -1,6 +1,7 @@
 #pragma once
 #include <atomic>
 #include <condition_variable>
+#include <exception>
 #include <functional>
 #include <mutex>
 #include <thread>
@@ -18,7 +19,8 @@ class ThreadPool {
   ThreadPool& operator=(const ThreadPool&) = delete;
 
   int threads() const { return static_cast<int>(workers_.size()) + 1; }
-  /// Runs fn(shard) on every shard; returns when all are done. Not reentrant.
+  /// Runs fn(shard) on every shard; returns when all are done, rethrowing the first
+  /// exception a shard threw. Not reentrant.
   void run(const std::function<void(int)>& fn);
 
  private:
@@ -31,6 +33,7 @@ class ThreadPool {
   std::uint64_t generation_ = 0;
   int pending_ = 0;
   bool stop_ = false;
+  std::exception_ptr error_;
 };
 
 }  // namespace ffr

@@ -1,0 +1,77 @@
+#include <cstdio>
+
+#include "commands.hpp"
+#include "env/graph.hpp"
+#include "env/shape_io.hpp"
+#include "env/shapes.hpp"
+
+namespace ffr::cli {
+namespace {
+
+void print_summary(const Configuration& c) {
+  const LinkGraph links = LinkGraph::from_parents(c.parents);
+  Vec2 lo = c.positions.front(), hi = c.positions.front();
+  for (const Vec2& p : c.positions) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  int roots = 0;
+  for (int p : c.parents) roots += p < 0;
+  std::printf("name      %s\nmodules   %d\nradius    %g\nlinks     %d (loops: %d, free connectors: %d)\n"
+              "extent    %.3f x %.3f (module diameters)\n",
+              c.name.c_str(), c.size(), c.radius, links.edge_count(), links.edge_count() - c.size() + 1, roots,
+              hi.x() - lo.x() + 2 * c.radius, hi.y() - lo.y() + 2 * c.radius);
+  std::printf("%6s %10s %10s %7s\n", "module", "x", "y", "parent");
+  for (int i = 0; i < c.size(); ++i) {
+    std::printf("%6d %10.4f %10.4f %7s\n", i, c.positions[i].x(), c.positions[i].y(),
+                c.parents[i] < 0 ? "-" : std::to_string(c.parents[i]).c_str());
+  }
+}
+
+}  // namespace
+
+void add_shapes(CLI::App& app, Run& run) {
+  CLI::App* shapes = app.add_subcommand("shapes", "List, show, generate and validate shapes");
+  shapes->require_subcommand(1);
+
+  shapes->add_subcommand("list", "List the built-in shapes")->callback([&run] {
+    run = [] {
+      for (std::string_view name : builtin_shape_names()) std::printf("%s\n", std::string(name).c_str());
+    };
+  });
+
+  auto* show = shapes->add_subcommand("show", "Print a shape's modules and links");
+  static std::string show_shape;
+  static int show_modules = 12;
+  show->add_option("shape", show_shape, "Built-in name or shape file")->required();
+  show->add_option("--modules", show_modules, "Modules (built-ins)")->check(CLI::Range(1, 64));
+  show->callback([&run] { run = [] { print_summary(resolve_shape(show_shape, show_modules)); }; });
+
+  auto* generate = shapes->add_subcommand("generate", "Write a built-in shape to a shape file");
+  static std::string gen_shape, gen_out;
+  static int gen_modules = 12;
+  generate->add_option("shape", gen_shape, "Built-in name")->required();
+  generate->add_option("--modules", gen_modules, "Modules")->check(CLI::Range(1, 64));
+  generate->add_option("--out", gen_out, "Output shape file (.json)")->required();
+  generate->callback([&run] {
+    run = [] {
+      save_configuration(make_builtin_shape(gen_shape, gen_modules), gen_out);
+      std::printf("wrote %s (%s, %d modules)\n", gen_out.c_str(), gen_shape.c_str(), gen_modules);
+    };
+  });
+
+  auto* check = shapes->add_subcommand("validate", "Check shape files against the validity rules");
+  static std::vector<std::string> files;
+  check->add_option("files", files, "Shape files")->required();
+  check->callback([&run] {
+    run = [] {
+      for (const std::string& file : files) {
+        const Configuration c = load_configuration(file);
+        std::printf("%s: valid (%d modules, %d links)\n", file.c_str(), c.size(),
+                    LinkGraph::from_parents(c.parents).edge_count());
+      }
+    };
+  });
+}
+
+}  // namespace ffr::cli

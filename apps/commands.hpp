@@ -1,0 +1,33 @@
+#pragma once
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "env/settings.hpp"
+
+namespace ffr::cli {
+
+/// Each subcommand registers its options and sets `run` to the work it does once parsed.
+using Run = std::function<void()>;
+
+void add_shapes(CLI::App& app, Run& run);
+void add_task(CLI::App& app, Run& run);
+void add_rollout(CLI::App& app, Run& run);
+void add_render(CLI::App& app, Run& run);
+
+/// The settings options every simulating command shares: --config, --set, --task,
+/// --modules, --termination. Call resolve() after parsing.
+struct SettingsOptions {
+  std::string config;
+  std::vector<std::string> overrides;
+  std::string task;
+  int modules = 0;
+  std::string termination;
+
+  void add_to(CLI::App& command);
+  /// The file's settings, then --set overrides, then the dedicated flags; validated.
+  EnvSettings resolve() const;
+};
+
+}  // namespace ffr::cli

@@ -1,0 +1,32 @@
+#include "analysis/run_info.hpp"
+
+#include <box2d/b2_common.h>
+
+#include <chrono>
+#include <ctime>
+
+#include "ffr/build_info.hpp"
+
+namespace ffr {
+
+nlohmann::json versions_json() {
+  namespace bi = build_info;
+  return {{"ffr", bi::kVersion},         {"git", bi::kGitDescribe},
+          {"build_type", bi::kBuildType}, {"compiler", bi::kCompiler},
+          {"eigen", bi::kEigen},
+          {"box2d", std::to_string(b2_version.major) + "." + std::to_string(b2_version.minor) + "." +
+                        std::to_string(b2_version.revision)},
+          {"ompl", bi::kOmpl},           {"nlopt", bi::kNlopt},
+          {"torch", bi::kTorch}};
+}
+
+std::string utc_timestamp() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return text;
+}
+
+}  // namespace ffr

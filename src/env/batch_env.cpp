@@ -1,0 +1,74 @@
+#include "env/batch_env.hpp"
+
+#include <algorithm>
+
+#include "env/error.hpp"
+#include "env/observation.hpp"
+
+namespace ffr {
+
+BatchEnv::BatchEnv(std::shared_ptr<const Task> task, const EnvSettings& settings, int worlds, int threads,
+                   std::uint64_t seed)
+    : modules_(task->size()),
+      observation_size_(ffr::observation_size(settings.observation)),
+      seed_(seed),
+      pool_(std::clamp(threads, 1, std::max(1, worlds))) {
+  if (worlds < 1) throw Error("the number of worlds must be at least 1, got " + std::to_string(worlds));
+  if (threads < 1) throw Error("the number of threads must be at least 1, got " + std::to_string(threads));
+  const std::size_t agents = static_cast<std::size_t>(worlds) * modules_;
+  observations_.assign(agents * observation_size_, 0.0f);
+  rewards_.assign(agents, 0.0f);
+  mean_field_rewards_.assign(agents, 0.0f);
+  global_rewards_.assign(worlds, 0.0f);
+  dones_.assign(worlds, 0);
+  truncations_.assign(worlds, 0);
+  final_metrics_.resize(worlds);
+  episode_index_.assign(worlds, 0);
+  envs_.reserve(worlds);
+  for (int b = 0; b < worlds; ++b) {
+    envs_.emplace_back(task, settings);
+    const std::size_t first = static_cast<std::size_t>(b) * modules_;
+    envs_.back().attach({std::span(observations_).subspan(first * observation_size_, modules_ * observation_size_),
+                         std::span(rewards_).subspan(first, modules_),
+                         std::span(mean_field_rewards_).subspan(first, modules_)});
+  }
+  reset();
+}
+
+void BatchEnv::reset() {
+  pool_.run([this](int shard) {
+    const int begin = shard * worlds() / pool_.threads(), end = (shard + 1) * worlds() / pool_.threads();
+    for (int b = begin; b < end; ++b) {
+      episode_index_[b] = 0;
+      envs_[b].reset(episode_seed(seed_, b, 0));
+      dones_[b] = truncations_[b] = 0;
+      global_rewards_[b] = 0.0f;
+    }
+  });
+}
+
+void BatchEnv::step(std::span<const float> actions) {
+  if (actions.size() != static_cast<std::size_t>(agents()) * Env::kActionSize) {
+    throw Error("expected " + std::to_string(agents() * Env::kActionSize) + " actions, got " +
+                std::to_string(actions.size()));
+  }
+  pool_.run([&](int shard) {
+    const int begin = shard * worlds() / pool_.threads(), end = (shard + 1) * worlds() / pool_.threads();
+    for (int b = begin; b < end; ++b) step_world(b, actions);
+  });
+  for (std::uint8_t done : dones_) episodes_finished_ += done;
+}
+
+void BatchEnv::step_world(int b, std::span<const float> actions) {
+  Env& env = envs_[b];
+  const std::size_t first = static_cast<std::size_t>(b) * modules_ * Env::kActionSize;
+  env.step(actions.subspan(first, static_cast<std::size_t>(modules_) * Env::kActionSize));
+  global_rewards_[b] = static_cast<float>(env.global_reward());
+  dones_[b] = env.done();
+  truncations_[b] = env.truncated();
+  if (!env.done()) return;
+  final_metrics_[b] = env.metrics();
+  env.reset(episode_seed(seed_, b, ++episode_index_[b]));
+}
+
+}  // namespace ffr

@@ -1,0 +1,78 @@
+#include "env/observation.hpp"
+
+#include <algorithm>
+#include <array>
+
+namespace ffr {
+namespace {
+
+void put(std::span<float> row, int at, const Vec2& v) {
+  row[at] = static_cast<float>(v.x());
+  row[at + 1] = static_cast<float>(v.y());
+}
+
+float flag(bool b) { return b ? 1.0f : 0.0f; }
+
+}  // namespace
+
+void write_observations(const SensedState& state, const ObservationSettings& settings, double tau,
+                        std::span<float> out) {
+  const int n = static_cast<int>(state.positions.size());
+  const int size = observation_size(settings);
+  const int k_max = settings.neighbours;
+  const double d2 = settings.sensing_radius * settings.sensing_radius;
+  std::array<int, kMaxModules> nearest{};
+  std::array<double, kMaxModules> nearest_d2{};
+  std::fill(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(n) * size, 0.0f);
+
+  for (int i = 0; i < n; ++i) {
+    const std::span<float> row = out.subspan(static_cast<std::size_t>(i) * size, size);
+    const Vec2& p = state.positions[i];
+    const int parent = state.parents[i];
+    const int target_parent = state.target_parents[i];
+    put(row, obs::kGoal, state.goals[i] - p);
+    put(row, obs::kVelocity, state.velocities[i]);
+    row[obs::kCoordination] = state.coordination[i];
+    row[obs::kLatched] = flag(parent >= 0);
+    if (parent >= 0) put(row, obs::kParent, state.positions[parent] - p);
+    if (target_parent >= 0) {
+      const Vec2 to_target_parent = state.positions[target_parent] - p;
+      if (to_target_parent.squaredNorm() <= d2) {
+        put(row, obs::kTargetParent, to_target_parent);
+        row[obs::kTargetParentNear] = 1.0f;
+      }
+    }
+    // A module whose slot is a root is right to be free, as in local_ok (SPEC §7).
+    row[obs::kParentIsTarget] = flag(parent == target_parent);
+    row[obs::kAtTarget] = flag((state.goals[i] - p).norm() <= tau);
+
+    // Insertion into a short sorted list: K is small and N <= 64.
+    int found = 0;
+    for (int j = 0; j < n; ++j) {
+      if (j == i) continue;
+      const double dist2 = (state.positions[j] - p).squaredNorm();
+      if (dist2 > d2 || k_max == 0 || (found == k_max && dist2 >= nearest_d2[found - 1])) continue;
+      int at = std::min(found, k_max - 1);
+      while (at > 0 && nearest_d2[at - 1] > dist2) {
+        nearest[at] = nearest[at - 1];
+        nearest_d2[at] = nearest_d2[at - 1];
+        --at;
+      }
+      nearest[at] = j;
+      nearest_d2[at] = dist2;
+      found = std::min(found + 1, k_max);
+    }
+    for (int slot = 0; slot < found; ++slot) {
+      const int j = nearest[slot];
+      const int base = obs::kOwnSize + slot * obs::kNeighbourSize;
+      put(row, base, state.positions[j] - p);
+      put(row, base + 2, state.velocities[j] - state.velocities[i]);
+      row[base + 4] = flag(parent == j);
+      row[base + 5] = flag(state.parents[j] == i);
+      row[base + 6] = flag(target_parent == j);
+      row[base + 7] = 1.0f;
+    }
+  }
+}
+
+}  // namespace ffr

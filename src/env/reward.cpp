@@ -1,0 +1,52 @@
+#include "env/reward.hpp"
+
+#include <algorithm>
+
+namespace ffr {
+
+double topological_reward(const LinkGraph& before, const LinkGraph& after, const LinkGraph& target,
+                          const LinkGraph& initial, int i) {
+  const ModuleMask goal = target.neighbours(i);
+  const int mismatch_before = mask_count(before.neighbours(i) ^ goal);
+  const int mismatch_after = mask_count(after.neighbours(i) ^ goal);
+  const int mismatch_start = mask_count(initial.neighbours(i) ^ goal);
+  return static_cast<double>(mismatch_before - mismatch_after) / std::max(1, mismatch_start);
+}
+
+double geometric_reward(const Vec2& before, const Vec2& after, const Vec2& goal) {
+  const Vec2 to_goal = goal - before;
+  const double distance = to_goal.norm();
+  if (distance < 1e-6) return 0.0;
+  return (after - before).dot(to_goal) / distance;
+}
+
+double write_rewards(const LinkGraph& links_before, const LinkGraph& links_after,
+                     const LinkGraph& target, const LinkGraph& initial,
+                     std::span<const Vec2> positions_before, std::span<const Vec2> positions_after,
+                     std::span<const Vec2> goals, const RewardSettings& settings,
+                     double sensing_radius, std::span<float> rewards,
+                     std::span<float> mean_field_rewards) {
+  const int n = static_cast<int>(goals.size());
+  double total = 0;
+  for (int i = 0; i < n; ++i) {
+    const double r = settings.c_p * topological_reward(links_before, links_after, target, initial, i) +
+                     settings.c_q * geometric_reward(positions_before[i], positions_after[i], goals[i]) -
+                     settings.c_t;
+    rewards[i] = static_cast<float>(r);
+    total += r;
+  }
+  const double d2 = sensing_radius * sensing_radius;
+  for (int i = 0; i < n; ++i) {
+    double sum = 0;
+    int count = 0;
+    for (int j = 0; j < n; ++j) {
+      if (j == i || (positions_after[j] - positions_after[i]).squaredNorm() > d2) continue;
+      sum += rewards[j];
+      ++count;
+    }
+    mean_field_rewards[i] = count == 0 ? 0.0f : static_cast<float>(sum / count);
+  }
+  return n == 0 ? 0.0 : total / n;
+}
+
+}  // namespace ffr

@@ -1,0 +1,187 @@
+#include "env/settings.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <string_view>
+
+#include "env/error.hpp"
+#include "env/file_io.hpp"
+
+namespace ffr {
+namespace {
+
+/// The one list of every setting: visit(section, key, field). to_json, from_json and the
+/// override check all walk it, so a new setting is added in one place.
+template <class Settings, class Visit>
+void for_each_setting(Settings& s, Visit&& visit) {
+  visit("world", "radius", s.world.radius);
+  visit("world", "mass", s.world.mass);
+  visit("world", "linear_damping", s.world.linear_damping);
+  visit("world", "f_max", s.world.f_max);
+  visit("world", "v_max", s.world.v_max);
+  visit("world", "dt", s.world.dt);
+  visit("world", "substeps", s.world.substeps);
+  visit("world", "velocity_iterations", s.world.velocity_iterations);
+  visit("world", "position_iterations", s.world.position_iterations);
+  visit("world", "c_tol", s.world.c_tol);
+  visit("world", "module_friction", s.world.module_friction);
+  visit("faults", "latch_break_force", s.faults.latch_break_force);
+  visit("faults", "dead_motor_module", s.faults.dead_motor_module);
+  visit("faults", "dead_motor_step", s.faults.dead_motor_step);
+  visit("faults", "sensor_noise", s.faults.sensor_noise);
+  visit("faults", "message_loss", s.faults.message_loss);
+  visit("task", "name", s.task.name);
+  visit("task", "start", s.task.start);
+  visit("task", "target", s.task.target);
+  visit("task", "modules", s.task.modules);
+  visit("task", "jitter", s.task.jitter);
+  visit("task", "center_target", s.task.center_target);
+  visit("observation", "sensing_radius", s.observation.sensing_radius);
+  visit("observation", "neighbours", s.observation.neighbours);
+  visit("reward", "c_p", s.reward.c_p);
+  visit("reward", "c_q", s.reward.c_q);
+  visit("reward", "c_t", s.reward.c_t);
+  visit("conflicts", "collision_speed", s.conflicts.collision_speed);
+  visit("episode", "t_max", s.episode.t_max);
+  visit("episode", "termination", s.episode.termination);
+  visit("episode", "fixed_steps", s.episode.fixed_steps);
+  visit("episode", "tau", s.episode.tau);
+}
+
+template <class T>
+void read_field(const nlohmann::json& value, const std::string& key, T& field) {
+  const bool ok = [&] {
+    if constexpr (std::is_same_v<T, bool>) return value.is_boolean();
+    else if constexpr (std::is_same_v<T, int>) return value.is_number_integer();
+    else if constexpr (std::is_same_v<T, double>) return value.is_number();
+    else return value.is_string();
+  }();
+  if (!ok) {
+    const char* expected = std::is_same_v<T, bool> ? "true or false"
+                           : std::is_same_v<T, int> ? "an integer"
+                           : std::is_same_v<T, double> ? "a number"
+                                                       : "a string";
+    throw Error("setting '" + key + "' must be " + expected + ", got " + value.dump());
+  }
+  field = value.get<T>();
+}
+
+void require(bool condition, const std::string& key, const std::string& rule, double value) {
+  if (!condition) {
+    std::ostringstream shown;
+    shown << value;
+    throw Error("setting '" + key + "' = " + shown.str() + " is out of range: " + rule);
+  }
+}
+
+}  // namespace
+
+void to_json(nlohmann::json& j, const EnvSettings& s) {
+  j = nlohmann::json::object();
+  for_each_setting(s, [&](const char* section, const char* key, const auto& field) {
+    j[section][key] = field;
+  });
+}
+
+void from_json(const nlohmann::json& j, EnvSettings& s) {
+  if (!j.is_object()) throw Error("settings must be a JSON object");
+  const EnvSettings defaults;
+  nlohmann::json known;
+  to_json(known, defaults);
+  for (const auto& [section, entries] : j.items()) {
+    if (!known.contains(section)) throw Error("unknown settings section '" + section + "'");
+    if (!entries.is_object()) throw Error("settings section '" + section + "' must be an object");
+    for (const auto& [key, value] : entries.items()) {
+      if (!known[section].contains(key)) throw Error("unknown setting '" + section + "." + key + "'");
+    }
+  }
+  for_each_setting(s, [&](const char* section, const char* key, auto& field) {
+    if (j.contains(section) && j[section].contains(key)) {
+      read_field(j[section][key], std::string(section) + "." + key, field);
+    }
+  });
+}
+
+void validate(const EnvSettings& s) {
+  const auto& w = s.world;
+  require(w.radius > 0, "world.radius", "must be > 0", w.radius);
+  require(w.mass > 0, "world.mass", "must be > 0", w.mass);
+  require(w.linear_damping >= 0, "world.linear_damping", "must be >= 0", w.linear_damping);
+  require(w.f_max > 0, "world.f_max", "must be > 0", w.f_max);
+  require(w.v_max > 0, "world.v_max", "must be > 0", w.v_max);
+  require(w.dt > 0 && w.dt <= 1, "world.dt", "must be in (0, 1]", w.dt);
+  require(w.substeps >= 1 && w.substeps <= 64, "world.substeps", "must be in [1, 64]", w.substeps);
+  require(w.velocity_iterations >= 1 && w.velocity_iterations <= 100, "world.velocity_iterations",
+          "must be in [1, 100]", w.velocity_iterations);
+  require(w.position_iterations >= 0 && w.position_iterations <= 100, "world.position_iterations",
+          "must be in [0, 100]", w.position_iterations);
+  require(w.c_tol > 0 && w.c_tol < w.radius, "world.c_tol", "must be in (0, radius)", w.c_tol);
+  require(w.module_friction >= 0, "world.module_friction", "must be >= 0", w.module_friction);
+  const auto& f = s.faults;
+  require(f.latch_break_force >= 0, "faults.latch_break_force", "must be >= 0 (0 = off)", f.latch_break_force);
+  require(f.dead_motor_module >= -1 && f.dead_motor_module < s.task.modules, "faults.dead_motor_module",
+          "must be -1 (none) or a module index below task.modules", f.dead_motor_module);
+  require(f.dead_motor_step >= 0, "faults.dead_motor_step", "must be >= 0", f.dead_motor_step);
+  require(f.sensor_noise >= 0, "faults.sensor_noise", "must be >= 0", f.sensor_noise);
+  require(f.message_loss >= 0 && f.message_loss < 1, "faults.message_loss", "must be in [0, 1)", f.message_loss);
+  require(s.task.modules >= 1 && s.task.modules <= 64, "task.modules", "must be in [1, 64]", s.task.modules);
+  require(s.task.jitter >= 0 && s.task.jitter < 0.25, "task.jitter", "must be in [0, 0.25)", s.task.jitter);
+  require(s.observation.sensing_radius > 0, "observation.sensing_radius", "must be > 0",
+          s.observation.sensing_radius);
+  require(s.observation.neighbours >= 0 && s.observation.neighbours <= 63, "observation.neighbours",
+          "must be in [0, 63]", s.observation.neighbours);
+  for (const auto& [key, value] : {std::pair{"reward.c_p", s.reward.c_p}, std::pair{"reward.c_q", s.reward.c_q},
+                                   std::pair{"reward.c_t", s.reward.c_t}}) {
+    require(std::isfinite(value), key, "must be finite", value);
+  }
+  require(s.conflicts.collision_speed > 0, "conflicts.collision_speed", "must be > 0",
+          s.conflicts.collision_speed);
+  require(s.episode.t_max >= 1, "episode.t_max", "must be >= 1", s.episode.t_max);
+  require(s.episode.fixed_steps >= 1, "episode.fixed_steps", "must be >= 1", s.episode.fixed_steps);
+  require(s.episode.tau > 0, "episode.tau", "must be > 0", s.episode.tau);
+  const std::string& t = s.episode.termination;
+  if (t != "distributed" && t != "global" && t != "fixed") {
+    throw Error("setting 'episode.termination' = '" + t + "' is unknown: use distributed, global or fixed");
+  }
+}
+
+void apply_overrides(nlohmann::json& settings, const std::vector<std::string>& overrides) {
+  for (const std::string& item : overrides) {
+    const auto eq = item.find('=');
+    const auto dot = item.find('.');
+    if (eq == std::string::npos || dot == std::string::npos || dot > eq) {
+      throw Error("override '" + item + "' must look like section.key=value");
+    }
+    const std::string section = item.substr(0, dot);
+    const std::string key = item.substr(dot + 1, eq - dot - 1);
+    const std::string text = item.substr(eq + 1);
+    if (!settings.contains(section) || !settings[section].contains(key)) {
+      throw Error("unknown setting '" + section + "." + key + "' in override '" + item + "'");
+    }
+    nlohmann::json value = nlohmann::json::parse(text, nullptr, false);
+    if (settings[section][key].is_string() || value.is_discarded() || !value.is_primitive()) value = text;
+    settings[section][key] = value;
+  }
+}
+
+EnvSettings load_env_settings(const std::string& path, const std::vector<std::string>& overrides) {
+  nlohmann::json j;
+  to_json(j, EnvSettings{});
+  if (!path.empty()) {
+    const nlohmann::json file = read_json(path);
+    try {
+      EnvSettings from_file;
+      from_json(file, from_file);
+      to_json(j, from_file);
+    } catch (const Error& e) {
+      throw Error("'" + path + "': " + e.what());
+    }
+  }
+  apply_overrides(j, overrides);
+  EnvSettings s;
+  from_json(j, s);
+  validate(s);
+  return s;
+}
+
+}  // namespace ffr

@@ -1,0 +1,101 @@
+#include "env/task.hpp"
+
+#include <array>
+#include <cmath>
+#include <string>
+
+#include "env/assignment.hpp"
+#include "env/error.hpp"
+#include "env/shapes.hpp"
+
+namespace ffr {
+
+namespace {
+
+constexpr std::array<NamedTask, 3> kNamedTasks{{
+    {"r2t", "rectangle", "triangle"},
+    {"r2a", "rectangle", "arrow"},
+    {"r2phi", "rectangle", "phi"},
+}};
+
+std::string describe(const char* role, const Configuration& config) {
+  return std::string(role) + " '" + config.name + "'";
+}
+
+void check_valid(const char* role, const Configuration& config) {
+  if (const auto issue = validate(config)) {
+    throw Error(describe(role, config) + " is not a valid configuration: " + issue->message);
+  }
+}
+
+/// A custom task's shape at the world's module radius: a file laid out for another radius
+/// would overlap or leave gaps in the simulation.
+Configuration task_shape(const std::string& name_or_file, int modules, double radius) {
+  if (is_builtin_shape(name_or_file)) return make_builtin_shape(name_or_file, modules, radius);
+  Configuration config = resolve_shape(name_or_file, modules);
+  if (std::abs(config.radius - radius) > 1e-12) {
+    throw Error("shape file '" + name_or_file + "' has module radius " + std::to_string(config.radius) +
+                " but the world's module radius is " + std::to_string(radius));
+  }
+  return config;
+}
+
+std::string named_task_list() {
+  std::string list;
+  for (const NamedTask& task : kNamedTasks) list += (list.empty() ? "" : ", ") + std::string(task.name);
+  return list;
+}
+
+}  // namespace
+
+std::span<const NamedTask> named_tasks() { return kNamedTasks; }
+
+Task make_task(std::string name, Configuration start, Configuration target, bool center_target) {
+  check_valid("start", start);
+  check_valid("target", target);
+  if (start.size() != target.size()) {
+    throw Error(describe("start", start) + " has " + std::to_string(start.size()) + " modules but " +
+                describe("target", target) + " has " + std::to_string(target.size()));
+  }
+  if (start.radius != target.radius) {
+    throw Error(describe("start", start) + " has module radius " + std::to_string(start.radius) + " but " +
+                describe("target", target) + " has " + std::to_string(target.radius));
+  }
+  if (center_target) target.translate(start.centroid() - target.centroid());
+
+  Task task;
+  task.name = std::move(name);
+  task.slot_of_module = solve_assignment(squared_distance_costs(start.positions, target.positions));
+  const int n = start.size();
+  std::vector<int> module_of_slot(n);
+  for (int i = 0; i < n; ++i) module_of_slot[task.slot_of_module[i]] = i;
+  for (int i = 0; i < n; ++i) {
+    const int slot = task.slot_of_module[i];
+    const int parent_slot = target.parents[slot];
+    task.goal.push_back(target.positions[slot]);
+    task.target_parent.push_back(parent_slot == kNoParent ? kNoParent : module_of_slot[parent_slot]);
+  }
+  task.target_links = LinkGraph::from_parents(task.target_parent);
+  task.start = std::move(start);
+  task.target = std::move(target);
+  return task;
+}
+
+Task make_task(const TaskSettings& settings, double radius) {
+  if (settings.name == "custom") {
+    if (settings.start.empty() || settings.target.empty()) {
+      throw Error("task 'custom' needs task.start and task.target (a built-in shape or a shape file)");
+    }
+    return make_task(settings.name, task_shape(settings.start, settings.modules, radius),
+                     task_shape(settings.target, settings.modules, radius), settings.center_target);
+  }
+  for (const NamedTask& named : kNamedTasks) {
+    if (settings.name != named.name) continue;
+    return make_task(settings.name, make_builtin_shape(named.start, settings.modules, radius),
+                     make_builtin_shape(named.target, settings.modules, radius), settings.center_target);
+  }
+  throw Error("unknown task '" + settings.name + "' (named tasks: " + named_task_list() +
+              "; or custom with task.start and task.target)");
+}
+
+}  // namespace ffr

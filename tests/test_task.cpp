@@ -1,0 +1,257 @@
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <limits>
+#include <numeric>
+#include <string>
+
+#include "env/error.hpp"
+#include "env/shape_io.hpp"
+#include "env/shapes.hpp"
+#include "env/task.hpp"
+
+namespace ffr {
+namespace {
+
+using ::testing::HasSubstr;
+
+double assignment_cost(const Task& task) {
+  double total = 0.0;
+  for (int i = 0; i < task.size(); ++i) total += (task.start.positions[i] - task.goal[i]).squaredNorm();
+  return total;
+}
+
+double brute_force_cost(const Configuration& start, const Configuration& target) {
+  std::vector<int> slot(static_cast<std::size_t>(start.size()));
+  std::iota(slot.begin(), slot.end(), 0);
+  double best = std::numeric_limits<double>::infinity();
+  do {
+    double total = 0.0;
+    for (int i = 0; i < start.size(); ++i) total += (start.positions[i] - target.positions[slot[i]]).squaredNorm();
+    best = std::min(best, total);
+  } while (std::next_permutation(slot.begin(), slot.end()));
+  return best;
+}
+
+/// Everything a task promises about its assignment and target topology.
+void expect_consistent(const Task& task) {
+  const int n = task.size();
+  ASSERT_EQ(task.target.size(), n);
+  ASSERT_EQ(static_cast<int>(task.slot_of_module.size()), n);
+  ASSERT_EQ(static_cast<int>(task.goal.size()), n);
+  ASSERT_EQ(static_cast<int>(task.target_parent.size()), n);
+
+  std::vector<int> slots = task.slot_of_module;
+  std::sort(slots.begin(), slots.end());
+  std::vector<int> all(n);
+  std::iota(all.begin(), all.end(), 0);
+  ASSERT_EQ(slots, all) << "slots are not a permutation";
+
+  for (int i = 0; i < n; ++i) {
+    const int slot = task.slot_of_module[i];
+    EXPECT_EQ(task.goal[i], task.target.positions[slot]);
+    const int slot_parent = task.target.parents[slot];
+    if (slot_parent == kNoParent) {
+      EXPECT_EQ(task.target_parent[i], kNoParent);
+    } else {
+      ASSERT_NE(task.target_parent[i], kNoParent);
+      EXPECT_EQ(task.slot_of_module[task.target_parent[i]], slot_parent);
+      EXPECT_TRUE(task.target_links.linked(i, task.target_parent[i]));
+    }
+  }
+  const LinkGraph slot_links = LinkGraph::from_parents(task.target.parents);
+  EXPECT_EQ(task.target_links.edge_count(), slot_links.edge_count());
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      EXPECT_EQ(task.target_links.linked(i, j), slot_links.linked(task.slot_of_module[i], task.slot_of_module[j]));
+    }
+  }
+}
+
+void expect_error(const auto& action, const std::vector<std::string>& fragments) {
+  try {
+    action();
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    for (const std::string& fragment : fragments) EXPECT_THAT(e.what(), HasSubstr(fragment));
+  }
+}
+
+TEST(NamedTasks, JoinTheRectangleToEachTarget) {
+  const std::span<const NamedTask> tasks = named_tasks();
+  ASSERT_EQ(tasks.size(), 3U);
+  EXPECT_EQ(tasks[0].name, "r2t");
+  EXPECT_EQ(tasks[0].target, "triangle");
+  EXPECT_EQ(tasks[1].name, "r2a");
+  EXPECT_EQ(tasks[1].target, "arrow");
+  EXPECT_EQ(tasks[2].name, "r2phi");
+  EXPECT_EQ(tasks[2].target, "phi");
+  for (const NamedTask& task : tasks) EXPECT_EQ(task.start, "rectangle");
+}
+
+TEST(MakeTask, NamedTasksAreConsistentAtEverySize) {
+  for (const NamedTask& named : named_tasks()) {
+    for (const int n : {6, 12, 20, 37, 64}) {
+      TaskSettings settings;
+      settings.name = std::string(named.name);
+      settings.modules = n;
+      const Task task = make_task(settings, 0.5);
+      SCOPED_TRACE(settings.name + " N=" + std::to_string(n));
+      EXPECT_EQ(task.name, named.name);
+      EXPECT_EQ(task.size(), n);
+      EXPECT_EQ(task.start.name, named.start);
+      EXPECT_EQ(task.target.name, named.target);
+      EXPECT_NEAR((task.target.centroid() - task.start.centroid()).norm(), 0.0, 1e-9);
+      expect_consistent(task);
+    }
+  }
+}
+
+TEST(MakeTask, GoalsArePermutationOfTargetPositions) {
+  const Task task = make_task("r2a", make_builtin_shape("rectangle", 20), make_builtin_shape("arrow", 20), true);
+  auto less = [](const Vec2& a, const Vec2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); };
+  std::vector<Vec2> goals = task.goal;
+  std::vector<Vec2> slots = task.target.positions;
+  std::sort(goals.begin(), goals.end(), less);
+  std::sort(slots.begin(), slots.end(), less);
+  EXPECT_EQ(goals, slots);
+}
+
+TEST(MakeTask, TargetCentroidMovesOntoTheStartsOnlyWhenAsked) {
+  Configuration start = make_builtin_shape("rectangle", 12);
+  start.translate(Vec2(5.0, -3.0));
+  const Configuration target = make_builtin_shape("triangle", 12);
+
+  const Task centred = make_task("moved", start, target, true);
+  EXPECT_NEAR((centred.target.centroid() - Vec2(5.0, -3.0)).norm(), 0.0, 1e-9);
+  expect_consistent(centred);
+
+  const Task in_place = make_task("moved", start, target, false);
+  EXPECT_NEAR(in_place.target.centroid().norm(), 0.0, 1e-9);
+  EXPECT_EQ(in_place.target.positions, target.positions);
+  expect_consistent(in_place);
+}
+
+TEST(MakeTask, AssignmentIsMinimalForSixModules) {
+  // Built-ins and hand-made shapes, with offsets so that the assignment is not the identity.
+  Configuration line;
+  line.name = "line";
+  for (int i = 0; i < 6; ++i) {
+    line.positions.emplace_back(i - 2.5, 0.0);
+    line.parents.push_back(i == 0 ? kNoParent : i - 1);
+  }
+  Configuration zigzag;
+  zigzag.name = "zigzag";
+  for (int i = 0; i < 6; ++i) {
+    zigzag.positions.emplace_back(0.5 * i, i % 2 == 0 ? 0.0 : 0.8660254037844386);
+    zigzag.parents.push_back(i == 0 ? kNoParent : i - 1);
+  }
+  std::vector<Configuration> shapes{line, zigzag};
+  for (std::string_view name : builtin_shape_names()) shapes.push_back(make_builtin_shape(name, 6));
+
+  for (const Configuration& start : shapes) {
+    for (const Configuration& target : shapes) {
+      for (const bool centre : {true, false}) {
+        Configuration shifted = target;
+        shifted.translate(Vec2(0.7, -0.4));
+        const Task task = make_task("custom", start, shifted, centre);
+        SCOPED_TRACE(start.name + " -> " + target.name + (centre ? " centred" : ""));
+        expect_consistent(task);
+        EXPECT_NEAR(assignment_cost(task), brute_force_cost(task.start, task.target), 1e-9);
+      }
+    }
+  }
+}
+
+TEST(MakeTask, SizeMismatchIsAnError) {
+  expect_error([] { make_task("x", make_builtin_shape("rectangle", 12), make_builtin_shape("triangle", 20), true); },
+               {"start 'rectangle' has 12 modules but target 'triangle' has 20"});
+}
+
+TEST(MakeTask, InvalidConfigurationIsAnError) {
+  Configuration broken = make_builtin_shape("triangle", 6);
+  broken.parents[2] = 2;
+  expect_error([&] { make_task("x", make_builtin_shape("rectangle", 6), broken, true); },
+               {"target 'triangle' is not a valid configuration", "module 2 is its own parent"});
+}
+
+TEST(MakeTask, UnknownTaskNameIsAnError) {
+  TaskSettings settings;
+  settings.name = "r2x";
+  expect_error([&] { make_task(settings, 0.5); }, {"unknown task 'r2x'", "r2t, r2a, r2phi", "custom"});
+}
+
+TEST(MakeTask, CustomTaskUsesItsShapes) {
+  TaskSettings settings;
+  settings.name = "custom";
+  settings.start = "phi";
+  settings.target = "arrow";
+  settings.modules = 15;
+  const Task task = make_task(settings, 0.5);
+  EXPECT_EQ(task.start.name, "phi");
+  EXPECT_EQ(task.target.name, "arrow");
+  EXPECT_EQ(task.size(), 15);
+  expect_consistent(task);
+}
+
+TEST(MakeTask, CustomTaskWithUnknownShapeIsAnError) {
+  TaskSettings settings;
+  settings.name = "custom";
+  settings.start = "rectangle";
+  settings.target = "hexagon";
+  expect_error([&] { make_task(settings, 0.5); }, {"unknown shape 'hexagon'"});
+  settings.target = "";
+  expect_error([&] { make_task(settings, 0.5); }, {"task.start and task.target"});
+}
+
+TEST(MakeTask, BuiltinShapesFollowTheWorldRadius) {
+  TaskSettings settings;
+  settings.name = "r2phi";
+  settings.modules = 20;
+  const Task task = make_task(settings, 0.4);
+  EXPECT_DOUBLE_EQ(task.start.radius, 0.4);
+  EXPECT_DOUBLE_EQ(task.target.radius, 0.4);
+  EXPECT_NEAR((task.target.positions[0] - task.target.positions[1]).norm(), 0.8, 1e-9);
+  expect_consistent(task);
+}
+
+class CustomTaskFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    folder_ = std::filesystem::temp_directory_path() /
+              ("ffr_test_task_" + std::to_string(::getpid()) + "_" + info->name());
+    std::filesystem::create_directories(folder_);
+  }
+  void TearDown() override { std::filesystem::remove_all(folder_); }
+  std::string file(const std::string& name) const { return (folder_ / name).string(); }
+
+  std::filesystem::path folder_;
+};
+
+TEST_F(CustomTaskFiles, ShapeFilesAreLoadedAndChecked) {
+  Configuration bent = make_builtin_shape("arrow", 12);
+  bent.name = "bent";
+  save_configuration(bent, file("bent.json"));
+
+  TaskSettings settings;
+  settings.name = "custom";
+  settings.start = "rectangle";
+  settings.target = file("bent.json");
+  settings.modules = 12;
+  const Task task = make_task(settings, 0.5);
+  EXPECT_EQ(task.target.name, "bent");
+  expect_consistent(task);
+
+  settings.modules = 20;
+  expect_error([&] { make_task(settings, 0.5); }, {"has 12 modules but 20 were asked for"});
+
+  settings.modules = 12;
+  expect_error([&] { make_task(settings, 0.3); }, {"'" + file("bent.json") + "'", "radius"});
+}
+
+}  // namespace
+}  // namespace ffr
