@@ -4,8 +4,8 @@
 #include <unistd.h>
 
 #include <cmath>
-#include <filesystem>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <memory>
@@ -188,7 +188,7 @@ TEST_F(RenderTest, FilmStripRingsConflictCausesFromTheirEventStepOnAndColoursSta
   std::vector<Scene> panels;
   for (const int step : steps) panels.push_back(frame_scene(episode, frame_at_step(episode, step, file), "x"));
   const StripLayout layout = strip_layout(panels, options);
-  const auto pixel = [&](int k, int module, double from_centre) {
+  const auto pixel = [&](int k, int module, double from_centre) -> Vec2 {
     const Vec2 p = episode.frames[k].positions[module] + Vec2(from_centre, 0);
     return layout.panel_origin(k) + Vec2(layout.panel.scene_left(), 0) + layout.panel.view.to_pixels(p);
   };
