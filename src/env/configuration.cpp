@@ -108,11 +108,13 @@ std::optional<ValidationIssue> check_connected(const Configuration& config) {
 
   // A long list helps nobody; the first few show where the break is.
   constexpr std::size_t kNamed = 5;
+  const std::size_t named = std::min(kNamed, unreached.size());
   std::string names;
-  for (std::size_t k = 0; k < std::min(kNamed, unreached.size()); ++k) {
-    names += (k == 0 ? "" : ", ") + std::to_string(unreached[k]);
+  for (std::size_t k = 0; k < named; ++k) {
+    const bool last_of_all = k + 1 == unreached.size() && k > 0;
+    names += (k == 0 ? "" : last_of_all ? " and " : ", ") + std::to_string(unreached[k]);
   }
-  if (unreached.size() > kNamed) names += " and " + std::to_string(unreached.size() - kNamed) + " more";
+  if (unreached.size() > named) names += " and " + std::to_string(unreached.size() - named) + " more";
   const std::string subject = unreached.size() == 1 ? "module " + names + " is" : "modules " + names + " are";
   return issue("disconnected", std::move(unreached),
                "link graph is not connected: " + subject + " not linked to module 0");

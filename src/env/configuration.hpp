@@ -28,7 +28,8 @@ struct Configuration {
 
 /// The first rule of SPEC §2 that a configuration breaks, and the modules involved.
 struct ValidationIssue {
-  std::string rule;  ///< "size", "self-parent", "parent-range", "overlap", "latch-gap", "disconnected"
+  std::string rule;  ///< "size", "parent-range", "self-parent", "mutual-parent", "overlap", "latch-gap",
+                     ///< "disconnected"
   std::vector<int> modules;
   std::string message;
 };

@@ -184,7 +184,7 @@ int fundamental_cycle_length(const SpanningTree& tree, int i, int j) {
 /// Adds the contact edge with the longest fundamental cycle (the loop around the hole) to
 /// the tree. With one connector per module, the lower end m of that edge must become the
 /// one that latches, so the parent pointers from m to the root are reversed first.
-void close_longest_loop(const SpanningTree& tree, std::vector<int>& parents, const Configuration& config) {
+void close_longest_loop(Configuration& config, const SpanningTree& tree) {
   int best_length = 0, m = -1, other = -1;
   for (int i = 0; i < config.size(); ++i) {
     for (int j = i + 1; j < config.size(); ++j) {
@@ -198,6 +198,7 @@ void close_longest_loop(const SpanningTree& tree, std::vector<int>& parents, con
     }
   }
   if (m < 0) throw std::logic_error("closing a loop in a shape without one");
+  std::vector<int>& parents = config.parents;
   int child = m;
   int next = parents[m];
   parents[m] = other;
@@ -245,7 +246,7 @@ Configuration make_builtin_shape(std::string_view name, int modules, double radi
 
   const SpanningTree tree = contact_tree(config);
   config.parents = tree.parent;
-  if (name == "phi") close_longest_loop(tree, config.parents, config);
+  if (name == "phi") close_longest_loop(config, tree);
   return config;
 }
 

@@ -1,7 +1,6 @@
 #include "env/task.hpp"
 
 #include <array>
-#include <cmath>
 #include <string>
 
 #include "env/assignment.hpp"
@@ -33,7 +32,7 @@ void check_valid(const char* role, const Configuration& config) {
 Configuration task_shape(const std::string& name_or_file, int modules, double radius) {
   if (is_builtin_shape(name_or_file)) return make_builtin_shape(name_or_file, modules, radius);
   Configuration config = resolve_shape(name_or_file, modules);
-  if (std::abs(config.radius - radius) > 1e-12) {
+  if (config.radius != radius) {
     throw Error("shape file '" + name_or_file + "' has module radius " + std::to_string(config.radius) +
                 " but the world's module radius is " + std::to_string(radius));
   }
