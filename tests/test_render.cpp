@@ -1,8 +1,10 @@
-#include <cairo.h>
+// Cairo through <cairo/...>: test targets get only the project include folders, not pkg-config's.
+#include <cairo/cairo.h>
 #include <gif_lib.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -134,8 +136,9 @@ TEST_F(RenderTest, ConfigurationPngFitsTheModulesAndDrawsThemInTheModuleColour) 
   // World (0, 0) is 1.5 units from the left and the bottom edge.
   EXPECT_TRUE(same_colour(png.at(60, 60), colours::moving.fill));
   EXPECT_TRUE(same_colour(png.at(140, 60), colours::moving.fill));
-  // The latch 1 -> 0 crosses their contact point at world (0.5, 0).
-  EXPECT_TRUE(same_colour(png.at(80, 60), colours::latch));
+  // The latch 1 -> 0 runs between their centres, here through world (0.65, 0).
+  EXPECT_TRUE(same_colour(png.at(86, 60), colours::latch));
+  EXPECT_TRUE(same_colour(png.at(86, 70), colours::moving.fill));
   EXPECT_TRUE(same_colour(png.at(5, 5), colours::background));
   EXPECT_TRUE(same_colour(png.at(100, 110), colours::background));
 }
@@ -259,10 +262,66 @@ TEST_F(RenderTest, GifLoopsForeverWithOneImagePerStrideAndTheLastFrame) {
   EXPECT_EQ(read_gif(path("all.gif")).images, 8);
 }
 
+/// The picture a GIF viewer shows after the first `images` images, and the largest
+/// image after the first, as a fraction of the screen.
+struct GifReplay {
+  std::vector<Rgb> pixels;
+  double largest_update = 0;
+};
+
+GifReplay replay_gif(const std::string& path, int images) {
+  int error = 0;
+  GifFileType* gif = DGifOpenFileName(path.c_str(), &error);
+  GifReplay replay;
+  if (gif == nullptr || DGifSlurp(gif) != GIF_OK) {
+    ADD_FAILURE() << "cannot read " << path;
+    return replay;
+  }
+  replay.pixels.assign(static_cast<std::size_t>(gif->SWidth) * gif->SHeight, Rgb{});
+  for (int k = 0; k < std::min(images, gif->ImageCount); ++k) {
+    const SavedImage& image = gif->SavedImages[k];
+    const GifImageDesc& at = image.ImageDesc;
+    GraphicsControlBlock control{};
+    DGifSavedExtensionToGCB(gif, k, &control);
+    if (k > 0) {
+      replay.largest_update = std::max(replay.largest_update,
+                                       double(at.Width) * at.Height / (double(gif->SWidth) * gif->SHeight));
+    }
+    for (int y = 0; y < at.Height; ++y) {
+      for (int x = 0; x < at.Width; ++x) {
+        const int index = image.RasterBits[y * at.Width + x];
+        if (index == control.TransparentColor) continue;
+        const GifColorType c = gif->SColorMap->Colors[index];
+        replay.pixels[(at.Top + y) * gif->SWidth + at.Left + x] = {c.Red, c.Green, c.Blue};
+      }
+    }
+  }
+  DGifCloseFile(gif, &error);
+  return replay;
+}
+
+TEST_F(RenderTest, GifFramesStoreOnlyChangesYetReplayToTheFullPicture) {
+  // Played backwards the episode has the same fit and captions, so the GIF's first, complete
+  // image must equal what the forward GIF shows at its end.
+  EpisodeRecord forward = rising_row(5, 8);
+  forward.events.push_back({30, ConflictKind::closure, 1, 2});
+  EpisodeRecord backward = forward;
+  std::reverse(backward.frames.begin(), backward.frames.end());
+  render_gif(forward, path("forward.gif"));
+  render_gif(backward, path("backward.gif"));
+
+  const GifReplay end = replay_gif(path("forward.gif"), 8);
+  const GifReplay start = replay_gif(path("backward.gif"), 1);
+  ASSERT_FALSE(end.pixels.empty());
+  EXPECT_TRUE(end.pixels == start.pixels);
+  EXPECT_LT(end.largest_update, 0.9);
+}
+
 TEST(GifPalette, HasEveryDrawnColourExactlyAndMapsOthersNearby) {
   GifPalette palette;
   ASSERT_EQ(palette.colours().size(), 256U);
   for (const Rgb colour : colours::drawn) {
+    EXPECT_NE(palette.nearest(colour), GifPalette::kUnchanged);
     EXPECT_TRUE(same_colour(palette.colours()[palette.nearest(colour)], colour));
   }
   const Rgb between{100, 140, 60};

@@ -1,6 +1,6 @@
 #pragma once
 // Owning handles for cairo objects, so that every early exit by exception releases them.
-#include <cairo.h>
+#include <cairo/cairo.h>
 
 #include <memory>
 

@@ -1,6 +1,6 @@
 #include "render/canvas.hpp"
 
-#include <cairo-svg.h>
+#include <cairo/cairo-svg.h>
 
 #include "render/output.hpp"
 

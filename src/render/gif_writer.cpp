@@ -1,5 +1,6 @@
 #include "render/gif_writer.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstring>
 #include <limits>
@@ -11,8 +12,8 @@ namespace {
 
 constexpr int kPaletteSize = 256;
 constexpr int kCubeLevels = 6;
-static_assert(colours::drawn.size() + kCubeLevels * kCubeLevels * kCubeLevels < kPaletteSize,
-              "the drawn colours and the colour cube must leave room for a grey ramp");
+static_assert(colours::drawn.size() + kCubeLevels * kCubeLevels * kCubeLevels + 1 < kPaletteSize,
+              "the drawn colours, the colour cube and the unchanged slot must leave room for a grey ramp");
 
 int append_bytes(GifFileType* gif, const GifByteType* data, int length) {
   static_cast<std::string*>(gif->UserData)->append(reinterpret_cast<const char*>(data), length);
@@ -48,18 +49,19 @@ GifPalette::GifPalette() {
       for (int b = 0; b < kCubeLevels; ++b) colours_.push_back({channel(r * step), channel(g * step), channel(b * step)});
     }
   }
-  const int greys = kPaletteSize - static_cast<int>(colours_.size());
+  const int greys = kUnchanged - static_cast<int>(colours_.size());
   for (int k = 1; k <= greys; ++k) {
     const std::uint8_t level = channel(255 * k / (greys + 1));
     colours_.push_back({level, level, level});
   }
+  colours_.push_back(colours::background);  // kUnchanged: shows through as transparent
 }
 
 std::uint8_t GifPalette::nearest(colours::Rgb colour) {
   const auto [entry, inserted] = cache_.try_emplace(colour_key(colour), 0);
   if (!inserted) return entry->second;
   int best = std::numeric_limits<int>::max();
-  for (std::size_t k = 0; k < colours_.size(); ++k) {
+  for (std::size_t k = 0; k < kUnchanged; ++k) {
     const int distance = squared_distance(colour, colours_[k]);
     if (distance < best) {
       best = distance;
@@ -128,7 +130,9 @@ void GifWriter::add_frame(cairo_surface_t* frame) {
   }
   quantise(frame, current_);
 
-  // The rectangle that differs from the previous frame (the whole frame at first).
+  // Only the rectangle that differs from the previous frame is stored (the whole frame at
+  // first), and within it the pixels that did not change are transparent: long runs of
+  // one index that LZW packs into almost nothing.
   int left = width_, top = height_, right = -1, bottom = -1;
   for (int y = 0; y < height_; ++y) {
     for (int x = 0; x < width_; ++x) {
@@ -146,15 +150,20 @@ void GifWriter::add_frame(cairo_surface_t* frame) {
   control.DisposalMode = DISPOSE_DO_NOT;  // the next frame paints over this one
   control.UserInputFlag = false;
   control.DelayTime = delay_cs_;
-  control.TransparentColor = NO_TRANSPARENT_COLOR;
+  control.TransparentColor = previous_.empty() ? NO_TRANSPARENT_COLOR : GifPalette::kUnchanged;
   std::array<GifByteType, 4> extension{};
   const auto length = static_cast<int>(EGifGCBToExtension(&control, extension.data()));
   check(EGifPutExtension(gif_.get(), GRAPHICS_EXT_FUNC_CODE, length, extension.data()), "frame delay");
 
   const int width = right - left + 1;
   check(EGifPutImageDesc(gif_.get(), left, top, width, bottom - top + 1, false, nullptr), "image descriptor");
+  std::vector<GifPixelType> line(static_cast<std::size_t>(width));
   for (int y = top; y <= bottom; ++y) {
-    check(EGifPutLine(gif_.get(), current_.data() + static_cast<std::size_t>(y) * width_ + left, width), "pixels");
+    for (int x = left; x <= right; ++x) {
+      const std::size_t k = static_cast<std::size_t>(y) * width_ + x;
+      line[x - left] = !previous_.empty() && previous_[k] == current_[k] ? GifPalette::kUnchanged : current_[k];
+    }
+    check(EGifPutLine(gif_.get(), line.data(), width), "pixels");
   }
   previous_.swap(current_);
 }

@@ -1,6 +1,6 @@
 #pragma once
 // Animated GIF encoding of cairo frames with giflib.
-#include <cairo.h>
+#include <cairo/cairo.h>
 #include <gif_lib.h>
 
 #include <cstdint>
@@ -14,12 +14,16 @@
 namespace ffr {
 
 /// The fixed 256-colour GIF palette: every colour the renderer draws with, exactly, then a
-/// 6x6x6 colour cube and a grey ramp for the anti-aliased edges in between.
+/// 6x6x6 colour cube and a grey ramp for the anti-aliased edges in between, and last the
+/// transparent index that marks pixels a frame leaves as they were.
 class GifPalette {
  public:
+  static constexpr std::uint8_t kUnchanged = 255;
+
   GifPalette();
   const std::vector<colours::Rgb>& colours() const { return colours_; }
-  /// Index of the nearest palette colour (squared RGB distance); exact for drawn colours.
+  /// Index of the nearest palette colour (squared RGB distance), never kUnchanged; exact
+  /// for drawn colours.
   std::uint8_t nearest(colours::Rgb colour);
 
  private:
@@ -28,7 +32,7 @@ class GifPalette {
 };
 
 /// Writes frames of one size into an in-memory looping GIF; finish() returns the file.
-/// Frames after the first store only the rectangle that changed, which keeps the file small.
+/// Frames after the first store only what changed, which keeps the file small.
 class GifWriter {
  public:
   /// `path` is only named in error messages.

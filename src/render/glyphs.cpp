@@ -12,7 +12,10 @@ namespace {
 
 constexpr double kFullTurn = 2 * std::numbers::pi;
 constexpr double kRingWidth = 0.26;       // of the radius
-constexpr double kLatchClearance = 0.42;  // latch ends stop this far from the centres
+// Latch ends stop this far from the centres; further at the parent, where a hub's
+// arrowheads would otherwise crowd its label.
+constexpr double kChildClearance = 0.42;
+constexpr double kParentClearance = 0.6;
 constexpr double kSmallestLabel = 5.0;    // pixels; smaller text is unreadable noise
 
 void circle(cairo_t* cr, const Pixel& centre, double radius) {
@@ -74,12 +77,11 @@ void draw_target_link(cairo_t* cr, const Pixel& a, const Pixel& b, double radius
 void draw_latch(cairo_t* cr, const Pixel& child, const Pixel& parent, double radius) {
   const Pixel span = parent - child;
   const double length = span.norm();
-  const double clearance = kLatchClearance * radius;
-  if (length <= 2 * clearance) return;  // overlapping centres: no direction to show
+  if (length <= (kChildClearance + kParentClearance) * radius) return;  // overlapping: no direction to show
   const Pixel along = span / length;
   const Pixel across(-along.y(), along.x());
-  const Pixel start = child + clearance * along;
-  const Pixel tip = parent - clearance * along;
+  const Pixel start = child + kChildClearance * radius * along;
+  const Pixel tip = parent - kParentClearance * radius * along;
   const Pixel head_base = tip - 0.42 * radius * along;
   set_colour(cr, colours::latch);
   cairo_move_to(cr, start.x(), start.y());

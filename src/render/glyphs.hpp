@@ -1,7 +1,7 @@
 #pragma once
 // The marks a picture is made of, in pixel coordinates, so that panels and the legend
 // draw them identically. Every size is a fraction of the module radius in pixels.
-#include <cairo.h>
+#include <cairo/cairo.h>
 
 #include <Eigen/Core>
 

@@ -1,6 +1,6 @@
 #pragma once
 // The key under a film strip: what module colours, rings and marks mean.
-#include <cairo.h>
+#include <cairo/cairo.h>
 
 namespace ffr {
 

@@ -1,7 +1,7 @@
 #pragma once
 // Where pictures go: checking the requested file type, turning cairo failures into
 // errors that name the file, and writing the encoded bytes atomically.
-#include <cairo.h>
+#include <cairo/cairo.h>
 
 #include <initializer_list>
 #include <string>

@@ -14,7 +14,7 @@ constexpr int kConflictKinds = 3;
 int pixels(double length) { return std::max(1, static_cast<int>(std::ceil(length))); }
 
 const colours::ModuleStyle& module_style(const Scene& scene, int i) {
-  if ((scene.terminated >> i) & 1U) return colours::terminated;
+  if (i < kMaxModules && ((scene.terminated >> i) & 1U)) return colours::terminated;
   if (i < static_cast<int>(scene.goals.size()) &&
       (scene.positions[i] - scene.goals[i]).norm() <= kAtGoalDistance) {
     return colours::at_goal;

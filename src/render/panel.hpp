@@ -2,7 +2,7 @@
 // One panel: the modules at one instant, drawn over their target slots, with an
 // optional caption underneath. A configuration picture, each film-strip panel and each
 // GIF frame is one panel.
-#include <cairo.h>
+#include <cairo/cairo.h>
 
 #include <cstdint>
 #include <span>

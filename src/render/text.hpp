@@ -1,6 +1,6 @@
 #pragma once
 // Text and colour helpers on top of cairo's simple text API.
-#include <cairo.h>
+#include <cairo/cairo.h>
 
 #include <string>
 
