@@ -1,14 +1,23 @@
 # One GoogleTest executable per tests/test_*.cpp; ctest runs each test case separately.
+# Only test_learn_* link libtorch, so the rest build and start fast.
 include(GoogleTest)
 file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${test_sources})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE ffr_analysis GTest::gtest_main GTest::gmock)
+  if(name MATCHES "^test_learn")
+    target_link_libraries(${name} PRIVATE ffr_analysis)
+  endif()
+  target_link_libraries(${name} PRIVATE ffr_render ffr_env GTest::gtest_main GTest::gmock)
   target_compile_definitions(${name} PRIVATE
     FFR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FFR_BINARY="$<TARGET_FILE:ffr>")
-  add_dependencies(${name} ffr)
+  if(name STREQUAL "test_cli")
+    add_dependencies(${name} ffr)
+  endif()
   ffr_project_target(${name})
+  # fontconfig keeps a process-wide font cache that LeakSanitizer reports; nothing of ours.
   gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
-                       DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+                       DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 300
+                       ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 endforeach()

@@ -246,8 +246,16 @@ TEST_F(CustomTaskFiles, ShapeFilesAreLoadedAndChecked) {
   EXPECT_EQ(task.target.name, "bent");
   expect_consistent(task);
 
+  // A built-in paired with a file takes the file's module count.
   settings.modules = 20;
-  expect_error([&] { make_task(settings, 0.5); }, {"has 12 modules but 20 were asked for"});
+  EXPECT_EQ(make_task(settings, 0.5).size(), 12);
+  EXPECT_EQ(make_task(settings, 0.5).name, "rectangle:bent");
+
+  // Two files must agree.
+  save_configuration(make_builtin_shape("triangle", 20), file("big.json"));
+  settings.start = file("big.json");
+  expect_error([&] { make_task(settings, 0.5); }, {"has 20 modules but", "has 12"});
+  settings.start = "rectangle";
 
   settings.modules = 12;
   expect_error([&] { make_task(settings, 0.3); }, {"'" + file("bent.json") + "'", "radius"});

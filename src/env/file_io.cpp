@@ -69,6 +69,8 @@ nlohmann::json read_json(const std::string& path) {
     }
     throw Error("malformed JSON in '" + path + "' at line " + std::to_string(line) + ", column " +
                 std::to_string(column));
+  } catch (const nlohmann::json::exception& e) {
+    throw Error("malformed JSON in '" + path + "': " + e.what());
   }
 }
 

@@ -1,5 +1,7 @@
 #include "env/task.hpp"
 
+#include <filesystem>
+
 #include <array>
 #include <string>
 
@@ -28,15 +30,21 @@ void check_valid(const char* role, const Configuration& config) {
 }
 
 /// A custom task's shape at the world's module radius: a file laid out for another radius
-/// would overlap or leave gaps in the simulation.
+/// would overlap or leave gaps in the simulation. A file brings its own module count.
 Configuration task_shape(const std::string& name_or_file, int modules, double radius) {
   if (is_builtin_shape(name_or_file)) return make_builtin_shape(name_or_file, modules, radius);
-  Configuration config = resolve_shape(name_or_file, modules);
+  Configuration config = resolve_shape(name_or_file, 0);
   if (config.radius != radius) {
     throw Error("shape file '" + name_or_file + "' has module radius " + std::to_string(config.radius) +
                 " but the world's module radius is " + std::to_string(radius));
   }
   return config;
+}
+
+/// "rectangle:my_shape" for a custom task, from built-in names or file stems.
+std::string custom_task_name(const std::string& start, const std::string& target) {
+  const auto stem = [](const std::string& s) { return std::filesystem::path(s).stem().string(); };
+  return stem(start) + ":" + stem(target);
 }
 
 std::string named_task_list() {
@@ -85,8 +93,15 @@ Task make_task(const TaskSettings& settings, double radius) {
     if (settings.start.empty() || settings.target.empty()) {
       throw Error("task 'custom' needs task.start and task.target (a built-in shape or a shape file)");
     }
-    return make_task(settings.name, task_shape(settings.start, settings.modules, radius),
-                     task_shape(settings.target, settings.modules, radius), settings.center_target);
+    // With one file and one built-in, the built-in takes the file's module count.
+    Configuration start = task_shape(settings.start, settings.modules, radius);
+    const int n = is_builtin_shape(settings.start) ? settings.modules : start.size();
+    Configuration target = task_shape(settings.target, n, radius);
+    if (is_builtin_shape(settings.start) && !is_builtin_shape(settings.target)) {
+      start = make_builtin_shape(settings.start, target.size(), radius);
+    }
+    return make_task(custom_task_name(settings.start, settings.target), std::move(start), std::move(target),
+                     settings.center_target);
   }
   for (const NamedTask& named : kNamedTasks) {
     if (settings.name != named.name) continue;

@@ -1,0 +1,161 @@
+// The ffr command line on bad input: one clear message naming the problem and the file or
+// flag, exit status 2; and the happy paths write what they promise.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+struct Outcome {
+  int status;
+  std::string output;  // stdout and stderr together
+};
+
+Outcome ffr(const std::string& args) {
+  const std::string command = std::string(FFR_BINARY) + " " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) output += buffer;
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("ffr_cli_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string write(const std::string& name, const std::string& text) const {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+
+  fs::path dir_;
+};
+
+void expect_error(const Outcome& o, const std::string& fragment) {
+  EXPECT_EQ(o.status, 2) << o.output;
+  EXPECT_THAT(o.output, HasSubstr("ffr: error:"));
+  EXPECT_THAT(o.output, HasSubstr(fragment));
+  // One message, not a cascade.
+  EXPECT_EQ(std::count(o.output.begin(), o.output.end(), '\n'), 1) << o.output;
+}
+
+TEST_F(Cli, MalformedJsonNamesFileAndLine) {
+  const std::string f = write("bad.json", "{\n  \"name\": \"x\",\n  \"modules\": [ {\"x\": 0 \n");
+  const Outcome o = ffr("shapes validate " + f);
+  expect_error(o, "bad.json");
+  EXPECT_THAT(o.output, HasSubstr("line"));
+}
+
+TEST_F(Cli, OverlappingModules) {
+  const std::string f = write("overlap.json", R"({"name": "o", "radius": 0.5, "modules": [
+    {"x": 0.0, "y": 0.0, "parent": null}, {"x": 0.5, "y": 0.0, "parent": 0}]})");
+  const Outcome o = ffr("shapes validate " + f);
+  expect_error(o, "overlap.json");
+  EXPECT_THAT(o.output, HasSubstr("overlap"));
+}
+
+TEST_F(Cli, DisconnectedShape) {
+  const std::string f = write("apart.json", R"({"name": "a", "radius": 0.5, "modules": [
+    {"x": 0.0, "y": 0.0, "parent": null}, {"x": 3.0, "y": 0.0, "parent": null}]})");
+  const Outcome o = ffr("shapes validate " + f);
+  expect_error(o, "apart.json");
+  EXPECT_THAT(o.output, HasSubstr("connected"));
+}
+
+TEST_F(Cli, SelfParent) {
+  const std::string f = write("self.json", R"({"name": "s", "radius": 0.5, "modules": [
+    {"x": 0.0, "y": 0.0, "parent": 0}, {"x": 1.0, "y": 0.0, "parent": 0}]})");
+  const Outcome o = ffr("shapes validate " + f);
+  expect_error(o, "self.json");
+  EXPECT_THAT(o.output, HasSubstr("own parent"));
+}
+
+TEST_F(Cli, ModuleCountMismatchBetweenStartAndTarget) {
+  const std::string a = dir_ / "a.json", b = dir_ / "b.json";
+  ASSERT_EQ(ffr("shapes generate rectangle --modules 12 --out " + a).status, 0);
+  ASSERT_EQ(ffr("shapes generate triangle --modules 20 --out " + b).status, 0);
+  const Outcome o = ffr("task show --task " + a + ":" + b);
+  expect_error(o, "has 12 modules but");
+  EXPECT_THAT(o.output, HasSubstr("has 20"));
+}
+
+TEST_F(Cli, UnknownTaskShapeControllerAndSetting) {
+  expect_error(ffr("rollout --task r2x --episodes 1"), "unknown task 'r2x'");
+  expect_error(ffr("shapes show hexagon"), "unknown shape 'hexagon'");
+  expect_error(ffr("rollout --controller wizard --episodes 1"), "unknown controller 'wizard'");
+  expect_error(ffr("rollout --set world.warp=9 --episodes 1"), "unknown setting 'world.warp'");
+  expect_error(ffr("rollout --set world.v_max=-1 --episodes 1"), "world.v_max");
+}
+
+TEST_F(Cli, UnknownFlagIsAParseError) {
+  const Outcome o = ffr("rollout --episodez 3");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_THAT(o.output, HasSubstr("--episodez"));
+}
+
+TEST_F(Cli, UnwritableOutputPath) {
+  const std::string file = write("plain_file", "x");
+  expect_error(ffr("rollout --episodes 1 --out " + file + "/run"), "plain_file");
+}
+
+TEST_F(Cli, RolloutWritesSettingsMetricsAndEpisodes) {
+  const fs::path out = dir_ / "run";
+  const Outcome o = ffr("rollout --task r2t --controller greedy --episodes 2 --seed 3 --out " + out.string());
+  ASSERT_EQ(o.status, 0) << o.output;
+  EXPECT_THAT(o.output, HasSubstr("MC"));
+  const auto settings = nlohmann::json::parse(std::ifstream(out / "settings.json"));
+  EXPECT_EQ(settings["seed"], 3);
+  EXPECT_EQ(settings["settings"]["task"]["name"], "r2t");
+  EXPECT_TRUE(settings["versions"].contains("box2d"));
+  std::ifstream csv(out / "metrics.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  EXPECT_THAT(header, HasSubstr("congruence"));
+  int rows = 0;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, 2);
+  EXPECT_TRUE(fs::exists(out / "episodes" / "episode_001.json"));
+  const auto summary = nlohmann::json::parse(std::ifstream(out / "summary.json"));
+  EXPECT_EQ(summary["episodes"], 2);
+
+  // The same seed reproduces the same per-episode metrics.
+  const fs::path again = dir_ / "again";
+  ASSERT_EQ(ffr("rollout --task r2t --controller greedy --episodes 2 --seed 3 --out " + again.string()).status, 0);
+  std::ifstream a(out / "metrics.csv"), b(again / "metrics.csv");
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(a), {}), std::string(std::istreambuf_iterator<char>(b), {}));
+}
+
+TEST_F(Cli, RenderEpisodeWritesStripAndGif) {
+  const fs::path out = dir_ / "run";
+  ASSERT_EQ(ffr("rollout --task r2t --episodes 1 --out " + out.string()).status, 0);
+  const Outcome o = ffr("render --episode " + (out / "episodes/episode_000.json").string() + " --out " +
+                        (dir_ / "strip.png").string() + " --gif " + (dir_ / "ep.gif").string());
+  ASSERT_EQ(o.status, 0) << o.output;
+  EXPECT_GT(fs::file_size(dir_ / "strip.png"), 1000u);
+  EXPECT_GT(fs::file_size(dir_ / "ep.gif"), 1000u);
+  expect_error(ffr("render --episode " + write("junk.json", "{}") + " --out " + (dir_ / "x.png").string()),
+               "junk.json");
+}
+
+}  // namespace
