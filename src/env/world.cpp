@@ -106,6 +106,10 @@ void World::latch(int i, int j) {
 void World::release(int i) {
   if (latches_[i] == nullptr) return;
   world_->DestroyJoint(latches_[i]);
+  // DestroyJoint only re-filters contacts that already exist, and the joint removed the
+  // one between i and its parent; without touching i's broad-phase proxy the pair is not
+  // looked up again until a fat AABB is left, so the two could pass through each other.
+  bodies_[i]->GetFixtureList()->Refilter();
   latches_[i] = nullptr;
   links_.unlink(i, parents_[i]);
   parents_[i] = kNoParent;
