@@ -36,6 +36,7 @@ include(cmake/Version.cmake)
 
 add_subdirectory(src/env)
 add_subdirectory(src/render)
+add_subdirectory(src/learn)
 add_subdirectory(src/analysis)
 add_subdirectory(apps)
 

@@ -2,7 +2,7 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/rollout.hpp"
-#include "analysis/run_info.hpp"
+#include "env/run_info.hpp"
 #include "commands.hpp"
 #include "env/file_io.hpp"
 

@@ -15,6 +15,8 @@ void add_shapes(CLI::App& app, Run& run);
 void add_task(CLI::App& app, Run& run);
 void add_rollout(CLI::App& app, Run& run);
 void add_render(CLI::App& app, Run& run);
+void add_train(CLI::App& app, Run& run);
+void add_eval(CLI::App& app, Run& run);
 
 /// The settings options every simulating command shares: --config, --set, --task,
 /// --modules, --termination. Call resolve() after parsing.
@@ -26,6 +28,8 @@ struct SettingsOptions {
   std::string termination;
 
   void add_to(CLI::App& command);
+  /// --set overrides followed by the dedicated flags as overrides.
+  std::vector<std::string> all_overrides() const;
   /// The file's settings, then --set overrides, then the dedicated flags; validated.
   EnvSettings resolve() const;
 };

@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
   ffr::cli::add_task(app, run);
   ffr::cli::add_rollout(app, run);
   ffr::cli::add_render(app, run);
+  ffr::cli::add_train(app, run);
+  ffr::cli::add_eval(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -17,7 +17,7 @@ void SettingsOptions::add_to(CLI::App& command) {
       ->check(CLI::IsMember({"distributed", "global", "fixed"}));
 }
 
-EnvSettings SettingsOptions::resolve() const {
+std::vector<std::string> SettingsOptions::all_overrides() const {
   std::vector<std::string> all = overrides;
   if (!task.empty()) {
     const auto colon = task.find(':');
@@ -31,7 +31,9 @@ EnvSettings SettingsOptions::resolve() const {
   }
   if (modules > 0) all.push_back("task.modules=" + std::to_string(modules));
   if (!termination.empty()) all.push_back("episode.termination=" + termination);
-  return load_env_settings(config, all);
+  return all;
 }
+
+EnvSettings SettingsOptions::resolve() const { return load_env_settings(config, all_overrides()); }
 
 }  // namespace ffr::cli

@@ -2,6 +2,6 @@ file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cp
 foreach(source ${bench_sources})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE ffr_analysis box2d::box2d benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE ffr_env box2d::box2d benchmark::benchmark)
   ffr_project_target(${name})
 endforeach()

@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "analysis/progress.hpp"
+#include "env/progress.hpp"
 #include "env/env.hpp"
 #include "env/file_io.hpp"
 

@@ -1,6 +1,7 @@
 #include "env/batch_env.hpp"
 
 #include <algorithm>
+#include <array>
 
 #include "env/error.hpp"
 #include "env/observation.hpp"
@@ -35,12 +36,12 @@ BatchEnv::BatchEnv(std::shared_ptr<const Task> task, const EnvSettings& settings
   reset();
 }
 
-void BatchEnv::reset() {
-  pool_.run([this](int shard) {
+void BatchEnv::reset(std::uint64_t round) {
+  pool_.run([this, round](int shard) {
     const int begin = shard * worlds() / pool_.threads(), end = (shard + 1) * worlds() / pool_.threads();
     for (int b = begin; b < end; ++b) {
-      episode_index_[b] = 0;
-      envs_[b].reset(episode_seed(seed_, b, 0));
+      episode_index_[b] = round;
+      envs_[b].reset(episode_seed(seed_, b, round));
       dones_[b] = truncations_[b] = 0;
       global_rewards_[b] = 0.0f;
     }
@@ -61,6 +62,10 @@ void BatchEnv::step(std::span<const float> actions) {
 
 void BatchEnv::step_world(int b, std::span<const float> actions) {
   Env& env = envs_[b];
+  if (env.done()) {  // auto-reset off: the world waits for the next reset()
+    dones_[b] = truncations_[b] = 0;
+    return;
+  }
   const std::size_t first = static_cast<std::size_t>(b) * modules_ * Env::kActionSize;
   env.step(actions.subspan(first, static_cast<std::size_t>(modules_) * Env::kActionSize));
   global_rewards_[b] = static_cast<float>(env.global_reward());
@@ -68,7 +73,16 @@ void BatchEnv::step_world(int b, std::span<const float> actions) {
   truncations_[b] = env.truncated();
   if (!env.done()) return;
   final_metrics_[b] = env.metrics();
+  if (!auto_reset_) return;
+  // Env::reset zeroes the rewards it writes into our buffers, but this step's rewards are
+  // those of the finished episode's last transition: keep them across the reset.
+  const auto first_agent = static_cast<std::ptrdiff_t>(b) * modules_;
+  std::array<float, kMaxModules> reward{}, mean_field{};
+  std::copy_n(rewards_.begin() + first_agent, modules_, reward.begin());
+  std::copy_n(mean_field_rewards_.begin() + first_agent, modules_, mean_field.begin());
   env.reset(episode_seed(seed_, b, ++episode_index_[b]));
+  std::copy_n(reward.begin(), modules_, rewards_.begin() + first_agent);
+  std::copy_n(mean_field.begin(), modules_, mean_field_rewards_.begin() + first_agent);
 }
 
 }  // namespace ffr

@@ -25,8 +25,11 @@ class BatchEnv {
   int observation_size() const { return observation_size_; }
   int agents() const { return worlds() * modules_; }
 
-  /// Resets every world to its first episode.
-  void reset();
+  /// Resets every world b to episode `round`, seeded episode_seed(seed, b, round).
+  void reset(std::uint64_t round = 0);
+  /// With auto-reset off, a finished world keeps its final state (Env::step ignores it)
+  /// until the next reset(); learners that collect whole episodes per round use this.
+  void set_auto_reset(bool on) { auto_reset_ = on; }
   /// `actions`: agents() x 3.
   void step(std::span<const float> actions);
 
@@ -55,6 +58,7 @@ class BatchEnv {
   std::vector<std::uint8_t> dones_, truncations_;
   std::vector<EpisodeMetrics> final_metrics_;
   std::int64_t episodes_finished_ = 0;
+  bool auto_reset_ = true;
   ThreadPool pool_;
 };
 

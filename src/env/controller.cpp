@@ -47,7 +47,7 @@ void GreedyController::act(const Env& env, std::span<float> actions) {
   }
 }
 
-void RandomController::begin_episode(const Env&, std::uint64_t seed) { rng_.seed(mix_seed(seed ^ 0x5eedULL)); }
+void RandomController::begin_episode(Env&, std::uint64_t seed) { rng_.seed(mix_seed(seed ^ 0x5eedULL)); }
 
 void RandomController::act(const Env&, std::span<float> actions) {
   for (float& a : actions) a = static_cast<float>(uniform(rng_, -1.0, 1.0));

@@ -13,8 +13,8 @@ namespace ffr {
 class Controller {
  public:
   virtual ~Controller() = default;
-  /// Called at the start of every episode.
-  virtual void begin_episode(const Env& env, std::uint64_t seed) { (void)env; (void)seed; }
+  /// Called after every reset; may set the modules' coordination input.
+  virtual void begin_episode(Env& env, std::uint64_t seed) { (void)env; (void)seed; }
   /// Writes N x 3 actions for the current state.
   virtual void act(const Env& env, std::span<float> actions) = 0;
 };
@@ -29,7 +29,7 @@ class GreedyController final : public Controller {
 /// Uniform random actions; the physics tests and benchmarks use it.
 class RandomController final : public Controller {
  public:
-  void begin_episode(const Env& env, std::uint64_t seed) override;
+  void begin_episode(Env& env, std::uint64_t seed) override;
   void act(const Env& env, std::span<float> actions) override;
 
  private:

@@ -27,6 +27,7 @@ Env::Env(std::shared_ptr<const Task> task, const EnvSettings& settings)
   previous_positions_.resize(n);
   velocities_.resize(n);
   sensed_.resize(n);
+  neighbours_.resize(n);
   coordination_.assign(n, 0.0f);
   events_.reserve(256);
   step_collisions_.reserve(static_cast<std::size_t>(4) * n);
@@ -46,6 +47,10 @@ void Env::attach(const EnvOutput& output) {
 }
 
 void Env::set_coordination(std::span<const float> values) {
+  if (values.size() != coordination_.size()) {
+    throw Error("expected " + std::to_string(coordination_.size()) + " coordination inputs (one per module), got " +
+                std::to_string(values.size()));
+  }
   std::copy(values.begin(), values.end(), coordination_.begin());
   for (int i = 0; i < size(); ++i) {
     out_.observations[static_cast<std::size_t>(i) * observation_size_ + obs::kCoordination] = coordination_[i];
@@ -95,20 +100,25 @@ void Env::reset(std::uint64_t seed) {
 void Env::step(std::span<const float> actions) {
   if (done_) return;
   const int n = size();
+  // Checked before anything changes, so a rejected step leaves the episode as it was.
+  if (actions.size() != static_cast<std::size_t>(n) * kActionSize) {
+    throw Error("expected " + std::to_string(n * kActionSize) + " actions (" + std::to_string(n) +
+                " modules x " + std::to_string(kActionSize) + "), got " + std::to_string(actions.size()));
+  }
+  for (int i = 0; i < n; ++i) {
+    for (int c = 0; c < kActionSize; ++c) {
+      if (!std::isfinite(actions[kActionSize * i + c])) {
+        throw Error("action " + std::to_string(c) + " of module " + std::to_string(i) + " at step " +
+                    std::to_string(step_ + 1) + " is not a finite number");
+      }
+    }
+  }
   ++step_;
   const LinkGraph links_before = world_->links();
   previous_positions_ = positions_;
   const ModuleMask stopped = termination_.terminated();
   const auto& faults = settings_.faults;
 
-  for (int i = 0; i < n; ++i) {
-    for (int c = 0; c < kActionSize; ++c) {
-      if (!std::isfinite(actions[kActionSize * i + c])) {
-        throw Error("action " + std::to_string(c) + " of module " + std::to_string(i) + " at step " +
-                    std::to_string(step_) + " is not a finite number");
-      }
-    }
-  }
   // Link actions first, in module order, each judged on the topology its predecessors left.
   for (int i = 0; i < n; ++i) {
     if (!(stopped & module_bit(i))) apply_link_action(i, actions[kActionSize * i + 2]);
@@ -135,8 +145,8 @@ void Env::step(std::span<const float> actions) {
 
   sense();
   global_reward_ = write_rewards(links_before, links(), task_->target_links, initial_links_, previous_positions_,
-                                 positions_, task_->goal, settings_.reward, settings_.observation.sensing_radius,
-                                 out_.rewards, out_.mean_field_rewards);
+                                 positions_, task_->goal, neighbours_, settings_.reward, out_.rewards,
+                                 out_.mean_field_rewards);
   const ModuleMask complete = complete_modules(positions_, links(), *task_, settings_.episode.tau);
   completion_.update(step_, complete);
 
@@ -200,6 +210,7 @@ void Env::sense() {
     sensed_[i] = positions_[i];
     if (noise > 0) sensed_[i] += Vec2(standard_normal(rng_), standard_normal(rng_)) * noise;
   }
+  neighbour_masks(positions_, settings_.observation.sensing_radius, neighbours_);
   const SensedState state{sensed_, velocities_, parents(), task_->goal, task_->target_parent, coordination_};
   write_observations(state, settings_.observation, settings_.episode.tau, out_.observations);
 }

@@ -62,6 +62,8 @@ class Env {
   double global_reward() const { return global_reward_; }
 
   std::span<const Vec2> positions() const { return positions_; }
+  /// N_i of SPEC §4 (modules within the sensing radius, true positions) after the last step.
+  std::span<const ModuleMask> neighbours() const { return neighbours_; }
   std::span<const Vec2> velocities() const { return velocities_; }
   std::span<const int> parents() const { return world_->parents(); }
   const LinkGraph& links() const { return world_->links(); }
@@ -101,6 +103,7 @@ class Env {
   std::vector<float> owned_;  ///< backing store when not attached
   EnvOutput out_;
   std::vector<Vec2> positions_, previous_positions_, velocities_, sensed_;
+  std::vector<ModuleMask> neighbours_;
   std::vector<float> coordination_;
   std::vector<ConflictEvent> events_;
   std::vector<ConflictEvent> step_collisions_;

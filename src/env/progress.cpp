@@ -1,4 +1,4 @@
-#include "analysis/progress.hpp"
+#include "env/progress.hpp"
 
 #include <unistd.h>
 

@@ -20,11 +20,24 @@ double geometric_reward(const Vec2& before, const Vec2& after, const Vec2& goal)
   return (after - before).dot(to_goal) / distance;
 }
 
+void neighbour_masks(std::span<const Vec2> positions, double radius, std::span<ModuleMask> out) {
+  const int n = static_cast<int>(positions.size());
+  const double r2 = radius * radius;
+  std::fill(out.begin(), out.begin() + n, ModuleMask{0});
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      if ((positions[j] - positions[i]).squaredNorm() > r2) continue;
+      out[i] |= module_bit(j);
+      out[j] |= module_bit(i);
+    }
+  }
+}
+
 double write_rewards(const LinkGraph& links_before, const LinkGraph& links_after,
                      const LinkGraph& target, const LinkGraph& initial,
                      std::span<const Vec2> positions_before, std::span<const Vec2> positions_after,
-                     std::span<const Vec2> goals, const RewardSettings& settings,
-                     double sensing_radius, std::span<float> rewards,
+                     std::span<const Vec2> goals, std::span<const ModuleMask> neighbours,
+                     const RewardSettings& settings, std::span<float> rewards,
                      std::span<float> mean_field_rewards) {
   const int n = static_cast<int>(goals.size());
   double total = 0;
@@ -35,15 +48,10 @@ double write_rewards(const LinkGraph& links_before, const LinkGraph& links_after
     rewards[i] = static_cast<float>(r);
     total += r;
   }
-  const double d2 = sensing_radius * sensing_radius;
   for (int i = 0; i < n; ++i) {
     double sum = 0;
-    int count = 0;
-    for (int j = 0; j < n; ++j) {
-      if (j == i || (positions_after[j] - positions_after[i]).squaredNorm() > d2) continue;
-      sum += rewards[j];
-      ++count;
-    }
+    for (ModuleMask m = neighbours[i]; m != 0; m &= m - 1) sum += rewards[std::countr_zero(m)];
+    const int count = mask_count(neighbours[i]);
     mean_field_rewards[i] = count == 0 ? 0.0f : static_cast<float>(sum / count);
   }
   return n == 0 ? 0.0 : total / n;

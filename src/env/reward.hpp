@@ -16,13 +16,16 @@ double topological_reward(const LinkGraph& before, const LinkGraph& after, const
 /// module was within 1e-6 of its goal.
 double geometric_reward(const Vec2& before, const Vec2& after, const Vec2& goal);
 
+/// The neighbourhood N_i of SPEC §4: modules j != i within `radius` of module i.
+void neighbour_masks(std::span<const Vec2> positions, double radius, std::span<ModuleMask> out);
+
 /// Writes the individual rewards (1) and mean-field rewards (5) of all modules and
-/// returns the global reward R^G. Neighbourhoods use the true positions after the step.
+/// returns the global reward R^G. `neighbours` are the neighbourhoods after the step.
 double write_rewards(const LinkGraph& links_before, const LinkGraph& links_after,
                      const LinkGraph& target, const LinkGraph& initial,
                      std::span<const Vec2> positions_before, std::span<const Vec2> positions_after,
-                     std::span<const Vec2> goals, const RewardSettings& settings,
-                     double sensing_radius, std::span<float> rewards,
+                     std::span<const Vec2> goals, std::span<const ModuleMask> neighbours,
+                     const RewardSettings& settings, std::span<float> rewards,
                      std::span<float> mean_field_rewards);
 
 /// Altruism reward (6): R^AS = R + alpha R^MF.

@@ -1,4 +1,4 @@
-#include "analysis/run_info.hpp"
+#include "env/run_info.hpp"
 
 #include <box2d/b2_common.h>
 

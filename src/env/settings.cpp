@@ -6,14 +6,15 @@
 
 #include "env/error.hpp"
 #include "env/file_io.hpp"
+#include "env/settings_json.hpp"
 
 namespace ffr {
 namespace {
 
-/// The one list of every setting: visit(section, key, field). to_json, from_json and the
-/// override check all walk it, so a new setting is added in one place.
-template <class Settings, class Visit>
-void for_each_setting(Settings& s, Visit&& visit) {
+/// The one list of every environment setting (see settings_json.hpp).
+struct EnvSettingsFields {
+  template <class Settings, class Visit>
+  void operator()(Settings& s, Visit&& visit) const {
   visit("world", "radius", s.world.radius);
   visit("world", "mass", s.world.mass);
   visit("world", "linear_damping", s.world.linear_damping);
@@ -46,25 +47,8 @@ void for_each_setting(Settings& s, Visit&& visit) {
   visit("episode", "termination", s.episode.termination);
   visit("episode", "fixed_steps", s.episode.fixed_steps);
   visit("episode", "tau", s.episode.tau);
-}
-
-template <class T>
-void read_field(const nlohmann::json& value, const std::string& key, T& field) {
-  const bool ok = [&] {
-    if constexpr (std::is_same_v<T, bool>) return value.is_boolean();
-    else if constexpr (std::is_same_v<T, int>) return value.is_number_integer();
-    else if constexpr (std::is_same_v<T, double>) return value.is_number();
-    else return value.is_string();
-  }();
-  if (!ok) {
-    const char* expected = std::is_same_v<T, bool> ? "true or false"
-                           : std::is_same_v<T, int> ? "an integer"
-                           : std::is_same_v<T, double> ? "a number"
-                                                       : "a string";
-    throw Error("setting '" + key + "' must be " + expected + ", got " + value.dump());
   }
-  field = value.get<T>();
-}
+};
 
 void require(bool condition, const std::string& key, const std::string& rule, double value) {
   if (!condition) {
@@ -76,31 +60,9 @@ void require(bool condition, const std::string& key, const std::string& rule, do
 
 }  // namespace
 
-void to_json(nlohmann::json& j, const EnvSettings& s) {
-  j = nlohmann::json::object();
-  for_each_setting(s, [&](const char* section, const char* key, const auto& field) {
-    j[section][key] = field;
-  });
-}
+void to_json(nlohmann::json& j, const EnvSettings& s) { j = settings_to_json(s, EnvSettingsFields{}); }
 
-void from_json(const nlohmann::json& j, EnvSettings& s) {
-  if (!j.is_object()) throw Error("settings must be a JSON object");
-  const EnvSettings defaults;
-  nlohmann::json known;
-  to_json(known, defaults);
-  for (const auto& [section, entries] : j.items()) {
-    if (!known.contains(section)) throw Error("unknown settings section '" + section + "'");
-    if (!entries.is_object()) throw Error("settings section '" + section + "' must be an object");
-    for (const auto& [key, value] : entries.items()) {
-      if (!known[section].contains(key)) throw Error("unknown setting '" + section + "." + key + "'");
-    }
-  }
-  for_each_setting(s, [&](const char* section, const char* key, auto& field) {
-    if (j.contains(section) && j[section].contains(key)) {
-      read_field(j[section][key], std::string(section) + "." + key, field);
-    }
-  });
-}
+void from_json(const nlohmann::json& j, EnvSettings& s) { settings_from_json(j, s, EnvSettingsFields{}); }
 
 void validate(const EnvSettings& s) {
   const auto& w = s.world;

@@ -1,0 +1,59 @@
+#include <csignal>
+#include <cstdio>
+
+#include "commands.hpp"
+#include "env/error.hpp"
+#include "learn/trainer.hpp"
+
+namespace ffr::cli {
+namespace {
+
+std::atomic<bool> interrupted{false};
+extern "C" void on_interrupt(int) { interrupted.store(true); }
+
+}  // namespace
+
+void add_train(CLI::App& app, Run& run) {
+  auto* train = app.add_subcommand("train", "Train a policy (APPO or a baseline) on a task");
+  static SettingsOptions options;
+  static std::string algo, out, resume;
+  static double alpha = 0;
+  static std::int64_t steps = 0;
+  static std::uint64_t seed = 1;
+  options.add_to(*train);
+  train->add_option("--algo", algo, "appo, ippo1, ippo2, mfppo, copo or fixed-alpha");
+  train->add_option("--alpha", alpha, "The frozen alpha of fixed-alpha")->check(CLI::Range(-0.999999, 0.999999));
+  train->add_option("--steps", steps, "Budget in agent-steps")->check(CLI::PositiveNumber);
+  train->add_option("--seed", seed, "Run seed")->capture_default_str();
+  auto* out_opt = train->add_option("--out", out, "Run folder (settings, metrics.csv, checkpoint.pt)");
+  auto* resume_opt = train->add_option("--resume", resume, "Continue the run in this folder")->check(CLI::ExistingDirectory);
+  out_opt->excludes(resume_opt);
+  train->callback([&run, train] {
+    run = [train] {
+      if (out.empty() && resume.empty()) throw Error("train needs --out (a new run) or --resume (a run folder)");
+      std::unique_ptr<Trainer> trainer;
+      if (!resume.empty()) {
+        trainer = Trainer::resume(resume);
+        std::fprintf(stderr, "resuming %s at iteration %d (%lld agent-steps)\n", resume.c_str(), trainer->iteration(),
+                     static_cast<long long>(trainer->agent_steps()));
+      } else {
+        std::vector<std::string> overrides = options.all_overrides();
+        if (!algo.empty()) overrides.push_back("learn.algo=" + algo);
+        if (train->count("--alpha") > 0) overrides.push_back("learn.alpha=" + std::to_string(alpha));
+        if (steps > 0) overrides.push_back("learn.steps=" + std::to_string(steps));
+        trainer = std::make_unique<Trainer>(load_run_settings(options.config, overrides), seed, out);
+      }
+      std::signal(SIGINT, on_interrupt);
+      std::signal(SIGTERM, on_interrupt);
+      const bool finished = trainer->run(interrupted, true);
+      const std::string dir = resume.empty() ? out : resume;
+      if (!finished) {
+        std::fprintf(stderr, "interrupted: checkpoint saved at iteration %d; continue with: ffr train --resume %s\n",
+                     trainer->iteration(), dir.c_str());
+      }
+      std::printf("wrote %s/{settings.json,metrics.csv,checkpoint.pt}\n", dir.c_str());
+    };
+  });
+}
+
+}  // namespace ffr::cli

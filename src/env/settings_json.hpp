@@ -1,0 +1,52 @@
+#pragma once
+#include <nlohmann/json.hpp>
+#include <string>
+#include <type_traits>
+
+#include "env/error.hpp"
+
+namespace ffr {
+
+/// Generic strict JSON mapping for settings structs. `visit_all(s, visit)` calls
+/// visit(section, key, field) for every field; this one list drives writing, reading and
+/// the unknown-key check, so a new setting is added in one place.
+
+template <class T>
+void read_setting(const nlohmann::json& value, const std::string& key, T& field) {
+  bool ok;
+  const char* expected;
+  if constexpr (std::is_same_v<T, bool>) ok = value.is_boolean(), expected = "true or false";
+  else if constexpr (std::is_integral_v<T>) ok = value.is_number_integer(), expected = "an integer";
+  else if constexpr (std::is_floating_point_v<T>) ok = value.is_number(), expected = "a number";
+  else ok = value.is_string(), expected = "a string";
+  if (!ok) throw Error("setting '" + key + "' must be " + expected + ", got " + value.dump());
+  field = value.get<T>();
+}
+
+template <class Settings, class VisitAll>
+nlohmann::json settings_to_json(const Settings& s, VisitAll visit_all) {
+  nlohmann::json j = nlohmann::json::object();
+  visit_all(s, [&](const char* section, const char* key, const auto& field) { j[section][key] = field; });
+  return j;
+}
+
+/// Reads every key present in `j` into `s`; unknown sections or keys are errors.
+template <class Settings, class VisitAll>
+void settings_from_json(const nlohmann::json& j, Settings& s, VisitAll visit_all) {
+  if (!j.is_object()) throw Error("settings must be a JSON object");
+  const nlohmann::json known = settings_to_json(Settings{}, visit_all);
+  for (const auto& [section, entries] : j.items()) {
+    if (!known.contains(section)) throw Error("unknown settings section '" + section + "'");
+    if (!entries.is_object()) throw Error("settings section '" + section + "' must be an object");
+    for (const auto& [key, value] : entries.items()) {
+      if (!known[section].contains(key)) throw Error("unknown setting '" + section + "." + key + "'");
+    }
+  }
+  visit_all(s, [&](const char* section, const char* key, auto& field) {
+    if (j.contains(section) && j[section].contains(key)) {
+      read_setting(j[section][key], std::string(section) + "." + key, field);
+    }
+  });
+}
+
+}  // namespace ffr

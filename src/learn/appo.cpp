@@ -1,0 +1,56 @@
+// APPO (SPEC §8): a personalised altruism factor alpha_i = tanh(beta_i) per module,
+// observed by the module; critics V, V^MF, V^G; policy advantage A^AS = A + alpha_i A^MF
+// (7); the meta step trains beta to ascend the global objective (8)-(9). Fixed-alpha mode
+// freezes alpha for everyone and has no meta step.
+#include <cmath>
+
+#include "learn/methods.hpp"
+
+namespace ffr {
+namespace {
+
+class Appo final : public Method {
+ public:
+  Appo(int modules, std::optional<double> fixed)
+      : beta_(torch::full({modules}, fixed ? std::atanh(*fixed) : 0.0, torch::requires_grad(!fixed))),
+        fixed_(fixed.has_value()) {}
+
+  std::vector<CriticSpec> critics() const override {
+    return {{"V", RewardSignal::own}, {"V_MF", RewardSignal::mean_field}, {"V_G", RewardSignal::global, true}};
+  }
+
+  void begin_episode(std::span<float> coordination, std::span<float> noise, Rng&) override {
+    const torch::Tensor a = alpha().detach().contiguous();
+    for (std::size_t i = 0; i < coordination.size(); ++i) coordination[i] = a[static_cast<long>(i)].item<float>();
+    std::fill(noise.begin(), noise.end(), 0.0f);
+  }
+
+  torch::Tensor policy_advantage(const AdvantageInputs& in) const override {
+    return in.advantages[0] + alpha().index_select(0, in.module) * in.advantages[1];  // (7)
+  }
+
+  std::vector<torch::Tensor> coordination_parameters() override {
+    return fixed_ ? std::vector<torch::Tensor>{} : std::vector<torch::Tensor>{beta_};
+  }
+  int global_critic() const override { return 2; }
+
+  nlohmann::json stats() const override {
+    const torch::Tensor a = alpha().detach();
+    return {{"alpha_mean", a.mean().item<double>()}, {"alpha_min", a.min().item<double>()},
+            {"alpha_max", a.max().item<double>()}};
+  }
+
+ private:
+  torch::Tensor alpha() const { return torch::tanh(beta_).clamp(-1 + 1e-6, 1 - 1e-6); }
+
+  torch::Tensor beta_;
+  bool fixed_;
+};
+
+}  // namespace
+
+std::unique_ptr<Method> make_appo(int modules, std::optional<double> fixed_alpha) {
+  return std::make_unique<Appo>(modules, fixed_alpha);
+}
+
+}  // namespace ffr

@@ -1,0 +1,72 @@
+#include "learn/checkpoint.hpp"
+
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "env/error.hpp"
+
+namespace ffr {
+namespace {
+
+constexpr const char* kFormat = "ffr-checkpoint-1";
+
+}  // namespace
+
+void write_checkpoint(const std::string& path, const CheckpointInfo& info, const PpoLearner& learner) {
+  torch::serialize::OutputArchive archive;
+  const nlohmann::json meta = {{"format", kFormat},
+                               {"seed", info.seed},
+                               {"iteration", info.iteration},
+                               {"agent_steps", info.agent_steps},
+                               {"elapsed", info.elapsed},
+                               {"observation_size", info.observation_size},
+                               {"settings", info.settings},
+                               {"rng_state", info.rng_state},
+                               {"history", info.history}};
+  archive.write("meta", c10::IValue(meta.dump()));
+  learner.save(archive);
+  const std::string temporary = path + ".tmp." + std::to_string(::getpid());
+  try {
+    archive.save_to(temporary);
+  } catch (const c10::Error&) {
+    throw Error("cannot write checkpoint '" + path + "'");
+  }
+  std::error_code ec;
+  std::filesystem::rename(temporary, path, ec);
+  if (ec) throw Error("cannot write checkpoint '" + path + "': " + ec.message());
+}
+
+CheckpointInfo read_checkpoint(const std::string& path, torch::serialize::InputArchive& archive) {
+  if (!std::filesystem::exists(path)) throw Error("no checkpoint at '" + path + "'");
+  nlohmann::json meta;
+  try {
+    archive.load_from(path);
+    c10::IValue value;
+    if (!archive.try_read("meta", value) || !value.isString()) throw Error("");
+    meta = nlohmann::json::parse(value.toStringRef());
+    if (meta.value("format", "") != kFormat) throw Error("");
+  } catch (const std::exception&) {
+    throw Error("'" + path + "' is not a readable ffr checkpoint (truncated, corrupt or another format)");
+  }
+  CheckpointInfo info;
+  info.seed = meta["seed"].get<std::uint64_t>();
+  info.iteration = meta["iteration"].get<int>();
+  info.agent_steps = meta["agent_steps"].get<std::int64_t>();
+  info.elapsed = meta["elapsed"].get<double>();
+  info.observation_size = meta["observation_size"].get<int>();
+  info.settings = meta["settings"];
+  info.rng_state = meta["rng_state"].get<std::string>();
+  info.history = meta["history"].get<std::vector<nlohmann::json>>();
+  return info;
+}
+
+void load_learner(const std::string& path, torch::serialize::InputArchive& archive, PpoLearner& learner) {
+  try {
+    learner.load(archive);
+  } catch (const c10::Error&) {
+    throw Error("checkpoint '" + path + "' does not fit these settings (network shapes differ) or is corrupt");
+  }
+}
+
+}  // namespace ffr

@@ -1,0 +1,34 @@
+#pragma once
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include <torch/torch.h>
+
+#include "learn/ppo.hpp"
+
+namespace ffr {
+
+/// What a checkpoint holds besides the networks and optimiser states: enough to resume a
+/// run exactly and to check that a policy fits a task.
+struct CheckpointInfo {
+  std::uint64_t seed = 0;
+  int iteration = 0;
+  std::int64_t agent_steps = 0;
+  double elapsed = 0;
+  int observation_size = 0;
+  nlohmann::json settings;  ///< the run's resolved settings
+  std::string rng_state;    ///< the learner's generator
+  std::vector<nlohmann::json> history;  ///< metrics rows so far
+};
+
+/// Writes the checkpoint atomically (temporary file, then rename).
+void write_checkpoint(const std::string& path, const CheckpointInfo& info, const PpoLearner& learner);
+/// Opens a checkpoint; throws Error naming the file when it is missing, truncated,
+/// corrupt or not an ffr checkpoint.
+CheckpointInfo read_checkpoint(const std::string& path, torch::serialize::InputArchive& archive);
+/// Loads the networks and optimiser states from an opened checkpoint.
+void load_learner(const std::string& path, torch::serialize::InputArchive& archive, PpoLearner& learner);
+
+}  // namespace ffr

@@ -1,0 +1,124 @@
+#include "learn/learn_settings.hpp"
+
+#include <sstream>
+
+#include "env/error.hpp"
+#include "env/file_io.hpp"
+#include "env/settings_json.hpp"
+
+namespace ffr {
+namespace {
+
+struct LearnSettingsFields {
+  template <class Settings, class Visit>
+  void operator()(Settings& s, Visit&& visit) const {
+    auto& l = s.learn;
+    visit("learn", "algo", l.algo);
+    visit("learn", "alpha", l.alpha);
+    visit("learn", "steps", l.steps);
+    visit("learn", "worlds", l.worlds);
+    visit("learn", "horizon", l.horizon);
+    visit("learn", "env_threads", l.env_threads);
+    visit("learn", "torch_threads", l.torch_threads);
+    visit("learn", "hidden", l.hidden);
+    visit("learn", "layers", l.layers);
+    visit("learn", "log_std_init", l.log_std_init);
+    visit("learn", "link_log_std_init", l.link_log_std_init);
+    visit("learn", "lr", l.lr);
+    visit("learn", "adam_eps", l.adam_eps);
+    visit("learn", "gamma", l.gamma);
+    visit("learn", "gamma_global", l.gamma_global);
+    visit("learn", "lambda", l.lambda);
+    visit("learn", "clip", l.clip);
+    visit("learn", "value_clip", l.value_clip);
+    visit("learn", "value_coef", l.value_coef);
+    visit("learn", "entropy_coef", l.entropy_coef);
+    visit("learn", "max_grad_norm", l.max_grad_norm);
+    visit("learn", "epochs", l.epochs);
+    visit("learn", "minibatch", l.minibatch);
+    visit("learn", "meta_lr", l.meta_lr);
+    visit("learn", "meta_epochs", l.meta_epochs);
+    visit("learn", "meta_estimator", l.meta_estimator);
+    visit("learn", "lcf_std_init", l.lcf_std_init);
+    visit("learn", "checkpoint_every", l.checkpoint_every);
+  }
+};
+
+void require(bool ok, const std::string& key, const std::string& rule, double value) {
+  if (ok) return;
+  std::ostringstream shown;
+  shown << value;
+  throw Error("setting 'learn." + key + "' = " + shown.str() + " is out of range: " + rule);
+}
+
+}  // namespace
+
+void validate(const LearnSettings& s) {
+  const std::vector<std::string> algos = {"appo", "ippo1", "ippo2", "mfppo", "copo", "fixed-alpha"};
+  if (std::find(algos.begin(), algos.end(), s.algo) == algos.end()) {
+    throw Error("unknown algorithm '" + s.algo + "' (use appo, ippo1, ippo2, mfppo, copo or fixed-alpha)");
+  }
+  if (s.meta_estimator != "copo" && s.meta_estimator != "exact") {
+    throw Error("setting 'learn.meta_estimator' = '" + s.meta_estimator + "' is unknown: use copo or exact");
+  }
+  require(s.alpha > -1 && s.alpha < 1, "alpha", "must be in (-1, 1)", s.alpha);
+  require(s.steps >= 1, "steps", "must be >= 1", static_cast<double>(s.steps));
+  require(s.worlds >= 1 && s.worlds <= 4096, "worlds", "must be in [1, 4096]", s.worlds);
+  require(s.horizon >= 1, "horizon", "must be >= 1", s.horizon);
+  require(s.env_threads >= 1 && s.env_threads <= 256, "env_threads", "must be in [1, 256]", s.env_threads);
+  require(s.torch_threads >= 1 && s.torch_threads <= 256, "torch_threads", "must be in [1, 256]", s.torch_threads);
+  require(s.hidden >= 1, "hidden", "must be >= 1", s.hidden);
+  require(s.layers >= 1 && s.layers <= 8, "layers", "must be in [1, 8]", s.layers);
+  require(s.lr > 0, "lr", "must be > 0", s.lr);
+  require(s.adam_eps > 0, "adam_eps", "must be > 0", s.adam_eps);
+  require(s.gamma > 0 && s.gamma <= 1, "gamma", "must be in (0, 1]", s.gamma);
+  require(s.gamma_global > 0 && s.gamma_global <= 1, "gamma_global", "must be in (0, 1]", s.gamma_global);
+  require(s.lambda >= 0 && s.lambda <= 1, "lambda", "must be in [0, 1]", s.lambda);
+  require(s.clip > 0 && s.clip < 1, "clip", "must be in (0, 1)", s.clip);
+  require(s.value_clip > 0, "value_clip", "must be > 0", s.value_clip);
+  require(s.value_coef >= 0, "value_coef", "must be >= 0", s.value_coef);
+  require(s.entropy_coef >= 0, "entropy_coef", "must be >= 0", s.entropy_coef);
+  require(s.max_grad_norm > 0, "max_grad_norm", "must be > 0", s.max_grad_norm);
+  require(s.epochs >= 1, "epochs", "must be >= 1", s.epochs);
+  require(s.minibatch >= 1, "minibatch", "must be >= 1", s.minibatch);
+  require(s.meta_lr > 0, "meta_lr", "must be > 0", s.meta_lr);
+  require(s.meta_epochs >= 0, "meta_epochs", "must be >= 0", s.meta_epochs);
+  require(s.lcf_std_init > 0, "lcf_std_init", "must be > 0", s.lcf_std_init);
+  require(s.checkpoint_every >= 1, "checkpoint_every", "must be >= 1", s.checkpoint_every);
+}
+
+nlohmann::json run_settings_to_json(const RunSettings& s) {
+  nlohmann::json j = s.env;
+  j.update(settings_to_json(s, LearnSettingsFields{}));
+  return j;
+}
+
+RunSettings run_settings_from_json(const nlohmann::json& j) {
+  if (!j.is_object()) throw Error("settings must be a JSON object");
+  RunSettings s;
+  nlohmann::json env = j;
+  env.erase("learn");
+  from_json(env, s.env);
+  nlohmann::json learn = nlohmann::json::object();
+  if (j.contains("learn")) learn["learn"] = j["learn"];
+  settings_from_json(learn, s, LearnSettingsFields{});
+  return s;
+}
+
+RunSettings load_run_settings(const std::string& path, const std::vector<std::string>& overrides) {
+  nlohmann::json j = run_settings_to_json(RunSettings{});
+  if (!path.empty()) {
+    try {
+      j = run_settings_to_json(run_settings_from_json(read_json(path)));
+    } catch (const Error& e) {
+      throw Error(std::string(e.what()).starts_with("malformed JSON") ? e.what() : "'" + path + "': " + e.what());
+    }
+  }
+  apply_overrides(j, overrides);
+  RunSettings s = run_settings_from_json(j);
+  validate(s.env);
+  validate(s.learn);
+  return s;
+}
+
+}  // namespace ffr

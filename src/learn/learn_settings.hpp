@@ -1,0 +1,59 @@
+#pragma once
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "env/settings.hpp"
+
+namespace ffr {
+
+/// Training settings (SPEC §8). Defaults follow ../docs/learning.md, which gives the
+/// provenance of each (CoPO, MAPPO practice) and what was measured here.
+struct LearnSettings {
+  std::string algo = "appo";  ///< appo | ippo1 | ippo2 | mfppo | copo | fixed-alpha
+  double alpha = 0.0;         ///< the frozen alpha of fixed-alpha
+  std::int64_t steps = 2'000'000;  ///< budget in agent-steps
+  int worlds = 16;            ///< environments stepped together
+  int horizon = 64;           ///< control steps per world per iteration
+  int env_threads = 2;
+  int torch_threads = 1;
+  int hidden = 64;            ///< units per hidden layer
+  int layers = 2;
+  double log_std_init = -0.5;       ///< motor components
+  /// Link component: small, so that an untrained policy mostly holds (|delta| <= 0.5)
+  /// instead of latching and releasing at random every step.
+  double link_log_std_init = -1.5;
+  double lr = 3e-4;
+  double adam_eps = 1e-5;
+  double gamma = 0.99;
+  double gamma_global = 0.99;
+  double lambda = 0.95;
+  double clip = 0.2;
+  double value_clip = 0.2;    ///< PPO2 value clipping, in normalised units
+  double value_coef = 0.5;
+  double entropy_coef = 0.0;
+  double max_grad_norm = 10.0;
+  int epochs = 4;
+  int minibatch = 2048;       ///< agent-steps per minibatch
+  double meta_lr = 1e-4;
+  int meta_epochs = 1;
+  std::string meta_estimator = "copo";  ///< copo (factorised) | exact (per-sample)
+  double lcf_std_init = 0.1;  ///< CoPO's initial LCF standard deviation
+  int checkpoint_every = 10;  ///< iterations
+};
+
+/// Everything a training run is configured by: the environment and the learner.
+struct RunSettings {
+  EnvSettings env;
+  LearnSettings learn;
+};
+
+void validate(const LearnSettings& s);
+/// {"world": ..., ..., "learn": {...}}: the environment's sections plus "learn".
+nlohmann::json run_settings_to_json(const RunSettings& s);
+RunSettings run_settings_from_json(const nlohmann::json& j);
+/// Defaults, then an optional file, then section.key=value overrides; validated.
+RunSettings load_run_settings(const std::string& path, const std::vector<std::string>& overrides);
+
+}  // namespace ffr

@@ -1,0 +1,62 @@
+#pragma once
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <torch/torch.h>
+
+#include "env/rng.hpp"
+#include "learn/learn_settings.hpp"
+
+namespace ffr {
+
+/// Which reward a critic learns (SPEC §4, §8).
+enum class RewardSignal {
+  own,                 ///< R_i
+  mean_field,          ///< R^MF_i (0 without neighbours)
+  mean_field_or_own,   ///< R^MF_i, or R_i when the module has no neighbour (IPPO-2)
+  global,              ///< R^G
+};
+
+struct CriticSpec {
+  std::string name;
+  RewardSignal reward;
+  bool global_discount = false;  ///< use gamma_global instead of gamma
+};
+
+/// The per-sample inputs a method's advantage may depend on.
+struct AdvantageInputs {
+  const std::vector<torch::Tensor>& advantages;  ///< raw GAE advantage per critic, [S]
+  const torch::Tensor& module;                   ///< module index of each sample, [S] int64
+  const torch::Tensor& noise;                    ///< per-episode coordination noise of the sample, [S]
+};
+
+/// What one algorithm changes in the PPO core (SPEC §8): the critics, their input, the
+/// coordination input each module observes, how advantages combine into the policy's,
+/// and the coordination parameters the meta step (8)-(9) trains. Everything else — the
+/// actor, GAE, the clipped surrogate, value normalisation, the optimiser — is shared.
+class Method {
+ public:
+  virtual ~Method() = default;
+  virtual std::vector<CriticSpec> critics() const = 0;
+  /// MFPPO: critics see [o_i; mean o_j; mean a_j] over neighbours within d.
+  virtual bool mean_field_critic_input() const { return false; }
+  /// A world starts an episode: write each module's coordination input (observed at
+  /// obs::kCoordination) and its coordination noise. Default: zeros.
+  virtual void begin_episode(std::span<float> coordination, std::span<float> noise, Rng& rng);
+  /// The policy advantage; differentiable in coordination_parameters().
+  virtual torch::Tensor policy_advantage(const AdvantageInputs& in) const { return in.advantages[0]; }
+  /// Parameters of the meta step; empty when there is none.
+  virtual std::vector<torch::Tensor> coordination_parameters() { return {}; }
+  /// The critic whose advantage the meta step ascends (the global one), or -1.
+  virtual int global_critic() const { return -1; }
+  /// Figures for the progress line and metrics.csv (alpha mean/min/max, LCF mean/std).
+  virtual nlohmann::json stats() const { return nlohmann::json::object(); }
+};
+
+/// The method of `settings.algo` for N modules; throws Error on an unknown name.
+std::unique_ptr<Method> make_method(const LearnSettings& settings, int modules);
+
+}  // namespace ffr

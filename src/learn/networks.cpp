@@ -1,0 +1,48 @@
+#include "learn/networks.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace ffr {
+namespace {
+
+torch::nn::Linear orthogonal_linear(int in, int out, double gain) {
+  torch::nn::Linear layer(in, out);
+  torch::NoGradGuard no_grad;
+  torch::nn::init::orthogonal_(layer->weight, gain);
+  torch::nn::init::zeros_(layer->bias);
+  return layer;
+}
+
+}  // namespace
+
+MlpImpl::MlpImpl(int inputs, int outputs, int hidden, int layers, double out_gain) {
+  int width = inputs;
+  for (int l = 0; l < layers; ++l) {
+    net_->push_back(orthogonal_linear(width, hidden, std::sqrt(2.0)));
+    net_->push_back(torch::nn::Tanh());
+    width = hidden;
+  }
+  net_->push_back(orthogonal_linear(width, outputs, out_gain));
+  register_module("net", net_);
+}
+
+torch::Tensor MlpImpl::forward(const torch::Tensor& x) { return net_->forward(x); }
+
+ActorImpl::ActorImpl(int observation_size, int hidden, int layers, const std::vector<double>& log_std_init)
+    : mean_(observation_size, static_cast<int>(log_std_init.size()), hidden, layers, 0.01),
+      log_std_(register_parameter("log_std", torch::tensor(log_std_init, torch::kFloat))) {
+  register_module("mean", mean_);
+}
+
+torch::Tensor gaussian_log_prob(const torch::Tensor& mean, const torch::Tensor& log_std, const torch::Tensor& a) {
+  const torch::Tensor z = (a - mean) * torch::exp(-log_std);
+  const double log_sqrt_2pi = 0.5 * std::log(2.0 * std::numbers::pi);
+  return (-0.5 * z.pow(2) - log_std - log_sqrt_2pi).sum(-1);
+}
+
+torch::Tensor gaussian_entropy(const torch::Tensor& log_std) {
+  return (log_std + 0.5 + 0.5 * std::log(2.0 * std::numbers::pi)).sum();
+}
+
+}  // namespace ffr

@@ -1,0 +1,53 @@
+#include "learn/policy.hpp"
+
+#include <filesystem>
+
+#include "env/error.hpp"
+#include "learn/trainer.hpp"
+
+namespace ffr {
+
+std::string checkpoint_path(const std::string& path) {
+  return std::filesystem::is_directory(path) ? path + "/checkpoint.pt" : path;
+}
+
+PolicyController::PolicyController(const std::string& path, bool deterministic, int observation_size)
+    : deterministic_(deterministic) {
+  const std::string file = checkpoint_path(path);
+  torch::serialize::InputArchive archive;
+  info_ = read_checkpoint(file, archive);
+  settings_ = run_settings_from_json(info_.settings);
+  if (observation_size > 0 && observation_size != info_.observation_size) {
+    throw Error("policy '" + file + "' was trained with observation size " + std::to_string(info_.observation_size) +
+                " but this task's settings give " + std::to_string(observation_size) +
+                " (observation.neighbours must match)");
+  }
+  method_ = make_method(settings_.learn, settings_.env.task.modules);
+  learner_ = std::make_unique<PpoLearner>(settings_.learn, *method_, info_.observation_size,
+                                          critic_input_size(*method_, info_.observation_size));
+  load_learner(file, archive, *learner_);
+}
+
+void PolicyController::begin_episode(Env& env, std::uint64_t seed) {
+  rng_.seed(mix_seed(seed ^ 0xac7ULL));
+  coordination_.resize(env.size());
+  noise_.resize(env.size());
+  method_->begin_episode(coordination_, noise_, rng_);
+  env.set_coordination(coordination_);
+}
+
+void PolicyController::act(const Env& env, std::span<float> actions) {
+  torch::NoGradGuard no_grad;
+  const auto obs = env.observations();
+  const torch::Tensor input =
+      torch::from_blob(const_cast<float*>(obs.data()), {env.size(), env.observation_size()});
+  const torch::Tensor mean = learner_->actor()->mean(input).contiguous();
+  const float* mu = mean.data_ptr<float>();
+  const float* log_std = learner_->actor()->log_std().data_ptr<float>();
+  for (int k = 0; k < env.size() * 3; ++k) {
+    const double sample = deterministic_ ? mu[k] : mu[k] + std::exp(static_cast<double>(log_std[k % 3])) * standard_normal(rng_);
+    actions[k] = static_cast<float>(std::clamp(sample, -1.0, 1.0));
+  }
+}
+
+}  // namespace ffr

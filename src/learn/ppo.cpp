@@ -1,0 +1,237 @@
+#include "learn/ppo.hpp"
+
+#include <algorithm>
+
+namespace ffr {
+namespace {
+
+void copy_parameters(const torch::nn::Module& from, torch::nn::Module& to) {
+  torch::NoGradGuard no_grad;
+  const auto source = from.parameters();
+  auto target = to.parameters();
+  for (std::size_t k = 0; k < source.size(); ++k) target[k].copy_(source[k]);
+}
+
+double dot(const std::vector<torch::Tensor>& a, const std::vector<torch::Tensor>& b) {
+  double sum = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) sum += (a[k].to(torch::kDouble) * b[k].to(torch::kDouble)).sum().item<double>();
+  return sum;
+}
+
+std::vector<double> initial_log_std(const LearnSettings& s) {
+  return {s.log_std_init, s.log_std_init, s.link_log_std_init};
+}
+
+}  // namespace
+
+torch::Tensor clipped_surrogate_loss(const torch::Tensor& log_probs, const torch::Tensor& old_log_probs,
+                                     const torch::Tensor& advantages, double clip) {
+  const torch::Tensor ratio = torch::exp(log_probs - old_log_probs);
+  const torch::Tensor clipped = torch::clamp(ratio, 1.0 - clip, 1.0 + clip);
+  return -torch::min(ratio * advantages, clipped * advantages).mean();
+}
+
+Standardized standardize(const torch::Tensor& x) {
+  const double mean = x.numel() > 0 ? x.mean().item<double>() : 0.0;
+  const double std = x.numel() > 1 ? std::max(x.std().item<double>(), 1e-4) : 1.0;
+  return {(x - mean) / std, mean, std};
+}
+
+torch::Tensor permutation(long n, Rng& rng) {
+  std::vector<long> order(static_cast<std::size_t>(n));
+  for (long k = 0; k < n; ++k) order[k] = k;
+  for (long k = n - 1; k > 0; --k) {
+    const auto j = static_cast<long>(rng() % static_cast<std::uint64_t>(k + 1));
+    std::swap(order[k], order[j]);
+  }
+  return torch::tensor(order, torch::kLong);
+}
+
+PpoLearner::PpoLearner(const LearnSettings& settings, Method& method, int observation_size, int critic_input_size)
+    : s_(settings),
+      method_(method),
+      actor_(observation_size, settings.hidden, settings.layers, initial_log_std(settings)) {
+  for (std::size_t k = 0; k < method.critics().size(); ++k) {
+    critics_.emplace_back(critic_input_size, 1, settings.hidden, settings.layers, 1.0);
+    normalizers_.emplace_back();
+  }
+  optimizer_ = std::make_unique<torch::optim::Adam>(
+      network_parameters(), torch::optim::AdamOptions(settings.lr).eps(settings.adam_eps));
+  const auto coordination = method.coordination_parameters();
+  if (!coordination.empty()) {
+    meta_optimizer_ = std::make_unique<torch::optim::Adam>(coordination, torch::optim::AdamOptions(settings.meta_lr));
+  }
+}
+
+std::vector<torch::Tensor> PpoLearner::network_parameters() const {
+  std::vector<torch::Tensor> all = actor_->parameters();
+  for (const Mlp& c : critics_) {
+    const auto p = c->parameters();
+    all.insert(all.end(), p.begin(), p.end());
+  }
+  return all;
+}
+
+torch::Tensor PpoLearner::values(int k, const torch::Tensor& critic_input) {
+  torch::NoGradGuard no_grad;
+  return normalizers_[k].denormalize(critics_[k]->forward(critic_input).squeeze(-1));
+}
+
+nlohmann::json PpoLearner::update(const SampleBatch& b, Rng& rng) {
+  const long n = b.size();
+  const int heads = static_cast<int>(critics_.size());
+  Standardized policy_advantage;
+  {
+    torch::NoGradGuard no_grad;
+    policy_advantage = standardize(method_.policy_advantage({b.advantages, b.modules, b.noise}));
+  }
+  std::vector<torch::Tensor> targets(heads), old_values(heads);
+  for (int k = 0; k < heads; ++k) {
+    normalizers_[k].update(b.returns[k]);
+    targets[k] = normalizers_[k].normalize(b.returns[k]);
+    old_values[k] = normalizers_[k].normalize(b.old_values[k]);
+  }
+  Actor old_actor(static_cast<int>(b.observations.size(1)), s_.hidden, s_.layers, initial_log_std(s_));
+  copy_parameters(*actor_, *old_actor);
+
+  const auto parameters = network_parameters();
+  double policy_loss_sum = 0, value_loss_sum = 0, kl_sum = 0, clipped_sum = 0;
+  int minibatches = 0;
+  for (int epoch = 0; epoch < s_.epochs; ++epoch) {
+    const torch::Tensor order = permutation(n, rng);
+    for (long start = 0; start < n; start += s_.minibatch) {
+      const torch::Tensor idx = order.slice(0, start, std::min(n, start + s_.minibatch));
+      const torch::Tensor old_log_probs = b.log_probs.index_select(0, idx);
+      const torch::Tensor log_probs = gaussian_log_prob(actor_->mean(b.observations.index_select(0, idx)),
+                                                        actor_->log_std(), b.raw_actions.index_select(0, idx));
+      const torch::Tensor policy_loss =
+          clipped_surrogate_loss(log_probs, old_log_probs, policy_advantage.values.index_select(0, idx), s_.clip);
+      torch::Tensor value_loss = torch::zeros({});
+      for (int k = 0; k < heads; ++k) {
+        const torch::Tensor v = critics_[k]->forward(b.critic_inputs[k].index_select(0, idx)).squeeze(-1);
+        const torch::Tensor v_old = old_values[k].index_select(0, idx);
+        const torch::Tensor target = targets[k].index_select(0, idx);
+        const torch::Tensor v_clipped = v_old + (v - v_old).clamp(-s_.value_clip, s_.value_clip);
+        value_loss = value_loss + torch::max((v - target).pow(2), (v_clipped - target).pow(2)).mean();
+      }
+      const torch::Tensor loss =
+          policy_loss + s_.value_coef * value_loss - s_.entropy_coef * gaussian_entropy(actor_->log_std());
+      optimizer_->zero_grad();
+      loss.backward();
+      torch::nn::utils::clip_grad_norm_(parameters, s_.max_grad_norm);
+      optimizer_->step();
+      {
+        torch::NoGradGuard no_grad;
+        const torch::Tensor log_ratio = log_probs.detach() - old_log_probs;
+        kl_sum += ((log_ratio.exp() - 1) - log_ratio).mean().item<double>();
+        clipped_sum += ((log_ratio.exp() - 1).abs() > s_.clip).to(torch::kFloat).mean().item<double>();
+      }
+      policy_loss_sum += policy_loss.item<double>();
+      value_loss_sum += value_loss.item<double>();
+      ++minibatches;
+    }
+  }
+  nlohmann::json stats = {{"policy_loss", policy_loss_sum / minibatches},
+                          {"value_loss", value_loss_sum / minibatches},
+                          {"approx_kl", kl_sum / minibatches},
+                          {"clip_fraction", clipped_sum / minibatches},
+                          {"log_std", actor_->log_std().mean().item<double>()}};
+  const int global = method_.global_critic();
+  if (meta_optimizer_ && s_.meta_epochs > 0 && global >= 0) {
+    stats.update(meta_step(b, policy_advantage, standardize(b.advantages[global]).values, old_actor, rng));
+  }
+  return stats;
+}
+
+nlohmann::json PpoLearner::meta_step(const SampleBatch& b, const Standardized& policy_advantage,
+                                     const torch::Tensor& global_advantage, Actor& old_actor, Rng& rng) {
+  // SPEC §8.1. With g_J = -grad L_new(theta_{k+1}) and s_t = <g_J, grad log pi_old(a_t|o_t)>,
+  // the coordination parameters descend -mean(w_t A^coord_t): w_t = s_t for the exact
+  // estimator, w_t = mean(s) = -<g_new, g_old> (CoPO's factorised c) otherwise.
+  const long n = b.size();
+  const auto new_parameters = actor_->parameters();
+  const auto old_parameters = old_actor->parameters();
+  const bool exact = s_.meta_estimator == "exact";
+  double weight_sum = 0;
+  int minibatches = 0;
+  for (int epoch = 0; epoch < s_.meta_epochs; ++epoch) {
+    const torch::Tensor order = permutation(n, rng);
+    for (long start = 0; start < n; start += s_.minibatch) {
+      const torch::Tensor idx = order.slice(0, start, std::min(n, start + s_.minibatch));
+      const torch::Tensor obs = b.observations.index_select(0, idx);
+      const torch::Tensor raw = b.raw_actions.index_select(0, idx);
+      const torch::Tensor new_log_probs = gaussian_log_prob(actor_->mean(obs), actor_->log_std(), raw);
+      const torch::Tensor l_new = clipped_surrogate_loss(new_log_probs, b.log_probs.index_select(0, idx),
+                                                         global_advantage.index_select(0, idx), s_.clip);
+      std::vector<torch::Tensor> g_objective = torch::autograd::grad({l_new}, new_parameters);
+      for (torch::Tensor& g : g_objective) g = -g;
+      const torch::Tensor old_log_probs = gaussian_log_prob(old_actor->mean(obs), old_actor->log_std(), raw);
+      torch::Tensor weights;
+      if (exact) {
+        const torch::Tensor w = torch::ones({idx.size(0)}, torch::requires_grad());
+        const auto g_w = torch::autograd::grad({(w * old_log_probs).sum()}, old_parameters, {}, true, true);
+        torch::Tensor d = torch::zeros({});
+        for (std::size_t k = 0; k < g_w.size(); ++k) d = d + (g_w[k] * g_objective[k]).sum();
+        weights = torch::autograd::grad({d}, {w})[0].detach();
+      } else {
+        const auto g_old = torch::autograd::grad({old_log_probs.mean()}, old_parameters);
+        weights = torch::full({idx.size(0)}, dot(g_objective, g_old));
+      }
+      std::vector<torch::Tensor> advantages;
+      for (const torch::Tensor& a : b.advantages) advantages.push_back(a.index_select(0, idx));
+      const torch::Tensor modules = b.modules.index_select(0, idx), noise = b.noise.index_select(0, idx);
+      const torch::Tensor coordinated =
+          (method_.policy_advantage({advantages, modules, noise}) - policy_advantage.mean) / policy_advantage.std;
+      const torch::Tensor loss = -(weights * coordinated).mean();
+      meta_optimizer_->zero_grad();
+      loss.backward();
+      meta_optimizer_->step();
+      weight_sum += weights.mean().item<double>();
+      ++minibatches;
+    }
+  }
+  return {{"meta_weight", minibatches > 0 ? weight_sum / minibatches : 0.0}};
+}
+
+void PpoLearner::save(torch::serialize::OutputArchive& archive) const {
+  const auto put = [&](const std::string& key, const auto& saveable) {
+    torch::serialize::OutputArchive sub;
+    saveable.save(sub);
+    archive.write(key, sub);
+  };
+  put("actor", *actor_);
+  for (std::size_t k = 0; k < critics_.size(); ++k) {
+    put("critic" + std::to_string(k), *critics_[k]);
+    archive.write("normalizer" + std::to_string(k), normalizers_[k].state());
+  }
+  put("optimizer", *optimizer_);
+  const auto coordination = method_.coordination_parameters();
+  for (std::size_t k = 0; k < coordination.size(); ++k) archive.write("coordination" + std::to_string(k), coordination[k]);
+  if (meta_optimizer_) put("meta_optimizer", *meta_optimizer_);
+}
+
+void PpoLearner::load(torch::serialize::InputArchive& archive) {
+  const auto get = [&](const std::string& key, auto& loadable) {
+    torch::serialize::InputArchive sub;
+    archive.read(key, sub);
+    loadable.load(sub);
+  };
+  get("actor", *actor_);
+  for (std::size_t k = 0; k < critics_.size(); ++k) {
+    get("critic" + std::to_string(k), *critics_[k]);
+    torch::Tensor state;
+    archive.read("normalizer" + std::to_string(k), state);
+    normalizers_[k].load_state(state);
+  }
+  get("optimizer", *optimizer_);
+  auto coordination = method_.coordination_parameters();
+  for (std::size_t k = 0; k < coordination.size(); ++k) {
+    torch::Tensor value;
+    archive.read("coordination" + std::to_string(k), value);
+    torch::NoGradGuard no_grad;
+    coordination[k].copy_(value);
+  }
+  if (meta_optimizer_) get("meta_optimizer", *meta_optimizer_);
+}
+
+}  // namespace ffr

@@ -1,0 +1,64 @@
+#pragma once
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include <torch/torch.h>
+
+#include "env/rng.hpp"
+#include "learn/batch.hpp"
+#include "learn/learn_settings.hpp"
+#include "learn/method.hpp"
+#include "learn/networks.hpp"
+#include "learn/value_norm.hpp"
+
+namespace ffr {
+
+/// The clipped surrogate (4): -mean(min(rho A, clip(rho, 1 - eps, 1 + eps) A)).
+torch::Tensor clipped_surrogate_loss(const torch::Tensor& log_probs, const torch::Tensor& old_log_probs,
+                                     const torch::Tensor& advantages, double clip);
+
+/// (x - mean) / max(std, 1e-4), with the statistics it used.
+struct Standardized {
+  torch::Tensor values;
+  double mean, std;
+};
+Standardized standardize(const torch::Tensor& x);
+
+/// The PPO core shared by every method (SPEC §8): the actor, one critic per CriticSpec
+/// with its value normaliser, one Adam optimiser over all of them, and the meta step on
+/// the method's coordination parameters.
+class PpoLearner {
+ public:
+  PpoLearner(const LearnSettings& settings, Method& method, int observation_size, int critic_input_size);
+
+  Actor& actor() { return actor_; }
+  const std::vector<Mlp>& critics() const { return critics_; }
+  std::vector<ValueNormalizer>& normalizers() { return normalizers_; }
+  /// Denormalised values of critic k.
+  torch::Tensor values(int k, const torch::Tensor& critic_input);
+
+  /// PPO epochs then, for methods that have one, the meta step. Returns loss figures.
+  nlohmann::json update(const SampleBatch& batch, Rng& rng);
+
+  void save(torch::serialize::OutputArchive& archive) const;
+  void load(torch::serialize::InputArchive& archive);
+
+ private:
+  std::vector<torch::Tensor> network_parameters() const;
+  nlohmann::json meta_step(const SampleBatch& batch, const Standardized& policy_advantage,
+                           const torch::Tensor& global_advantage, Actor& old_actor, Rng& rng);
+
+  LearnSettings s_;
+  Method& method_;
+  Actor actor_;
+  std::vector<Mlp> critics_;
+  std::vector<ValueNormalizer> normalizers_;
+  std::unique_ptr<torch::optim::Adam> optimizer_;
+  std::unique_ptr<torch::optim::Adam> meta_optimizer_;
+};
+
+/// A random permutation of 0..n-1 from the portable generator (so shuffles replay exactly).
+torch::Tensor permutation(long n, Rng& rng);
+
+}  // namespace ffr

@@ -1,0 +1,331 @@
+#include "learn/trainer.hpp"
+
+#include <dlfcn.h>
+
+#include <chrono>
+#include <cstdio>
+#include <sstream>
+
+#include "env/progress.hpp"
+#include "env/run_info.hpp"
+#include "env/error.hpp"
+#include "env/file_io.hpp"
+#include "env/observation.hpp"
+#include "learn/checkpoint.hpp"
+#include "learn/gae.hpp"
+
+namespace ffr {
+
+void configure_threads(int torch_threads) {
+  using SetThreads = void (*)(int);
+  if (auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) set(1);
+  torch::set_num_threads(torch_threads);
+}
+
+int critic_input_size(const Method& method, int observation_size) {
+  return method.mean_field_critic_input() ? 2 * observation_size + 3 : observation_size;
+}
+
+/// Preallocated rollout storage, [step][agent] row-major; row T holds the bootstrap state.
+struct Trainer::Buffers {
+  int steps, agents, obs, critic_in;
+  std::vector<float> observations, critic_inputs, raw, clipped, log_probs, noise, done, valid;
+  std::vector<float> reward_own, reward_mf, reward_mf_or_own, reward_global;
+  std::vector<ModuleMask> neighbours;
+  std::vector<float> coordination;
+  std::vector<std::uint8_t> acting;
+
+  Buffers(int t, int a, int o, int c)
+      : steps(t), agents(a), obs(o), critic_in(c),
+        observations(static_cast<std::size_t>(t + 1) * a * o), critic_inputs(static_cast<std::size_t>(t + 1) * a * c),
+        raw(static_cast<std::size_t>(t) * a * 3), clipped(static_cast<std::size_t>(t + 1) * a * 3),
+        log_probs(static_cast<std::size_t>(t) * a), noise(a), done(static_cast<std::size_t>(t) * a),
+        valid(static_cast<std::size_t>(t) * a), reward_own(static_cast<std::size_t>(t) * a),
+        reward_mf(static_cast<std::size_t>(t) * a), reward_mf_or_own(static_cast<std::size_t>(t) * a),
+        reward_global(static_cast<std::size_t>(t) * a), neighbours(static_cast<std::size_t>(t + 1) * a),
+        coordination(a), acting(a) {}
+
+  const std::vector<float>& rewards(RewardSignal r) const {
+    switch (r) {
+      case RewardSignal::own: return reward_own;
+      case RewardSignal::mean_field: return reward_mf;
+      case RewardSignal::mean_field_or_own: return reward_mf_or_own;
+      case RewardSignal::global: return reward_global;
+    }
+    return reward_own;
+  }
+};
+
+Trainer::Trainer(const RunSettings& settings, std::uint64_t seed, std::string dir)
+    : settings_(settings), seed_(seed), dir_(std::move(dir)), rng_(mix_seed(seed ^ 0x7ea1ULL)) {
+  validate(settings_.env);
+  validate(settings_.learn);
+  configure_threads(settings_.learn.torch_threads);
+  torch::manual_seed(seed);
+  task_ = std::make_shared<const Task>(make_task(settings_.env.task, settings_.env.world.radius));
+  method_ = make_method(settings_.learn, task_->size());
+  const LearnSettings& l = settings_.learn;
+  env_ = std::make_unique<BatchEnv>(task_, settings_.env, l.worlds, l.env_threads, seed);
+  env_->set_auto_reset(false);
+  const int obs = env_->observation_size();
+  learner_ = std::make_unique<PpoLearner>(l, *method_, obs, critic_input_size(*method_, obs));
+  buffers_ = std::make_unique<Buffers>(settings_.env.episode.t_max, env_->agents(), obs,
+                                       critic_input_size(*method_, obs));
+}
+
+Trainer::~Trainer() = default;
+
+bool Trainer::run(const std::atomic<bool>& stop, bool show_progress) {
+  ensure_writable_dir(dir_);
+  write_json_atomic(dir_ + "/settings.json", {{"command", "train"},
+                                              {"seed", seed_},
+                                              {"task", task_->name},
+                                              {"modules", task_->size()},
+                                              {"observation_size", env_->observation_size()},
+                                              {"settings", run_settings_to_json(settings_)},
+                                              {"versions", versions_json()},
+                                              {"created", utc_timestamp()}});
+  const std::int64_t budget = settings_.learn.steps;
+  Progress progress("train", budget, "agent-steps");
+  while (agent_steps_ < budget && !stop.load()) {
+    const nlohmann::json row = iterate();
+    if (show_progress) {
+      char extra[256];
+      std::snprintf(extra, sizeof extra, "it %d · return %.2f · MC %.1f · CR %.1f%s", iteration_,
+                    row["mean_return"].get<double>(), row["MC"].get<double>(), row["CR"].get<double>(),
+                    row.contains("alpha_mean")
+                        ? (" · alpha " + std::to_string(row["alpha_mean"].get<double>()).substr(0, 6) + " [" +
+                           std::to_string(row["alpha_min"].get<double>()).substr(0, 6) + ", " +
+                           std::to_string(row["alpha_max"].get<double>()).substr(0, 6) + "]")
+                              .c_str()
+                        : "");
+      progress.update(agent_steps_, extra);
+    }
+    if (iteration_ % settings_.learn.checkpoint_every == 0) save_checkpoint();
+  }
+  save_checkpoint();
+  if (show_progress) progress.finish();
+  return agent_steps_ >= budget;
+}
+
+nlohmann::json Trainer::iterate() {
+  const auto start = std::chrono::steady_clock::now();
+  Buffers& buf = *buffers_;
+  nlohmann::json row;
+  collect(buf, row);
+  const int used = row["steps"].get<int>();
+  const int a = buf.agents;
+  const auto critics = method_->critics();
+  const int heads = static_cast<int>(critics.size());
+
+  // Values of every stored state (one batched pass per critic), then GAE per critic.
+  const torch::Tensor critic_in =
+      torch::from_blob(buf.critic_inputs.data(), {static_cast<long>(used + 1) * a, buf.critic_in}).clone();
+  std::vector<float> values(static_cast<std::size_t>(used + 1) * a), advantages(static_cast<std::size_t>(used) * a),
+      returns(static_cast<std::size_t>(used) * a);
+  std::vector<long> keep;
+  for (long k = 0; k < static_cast<long>(used) * a; ++k) {
+    if (buf.valid[k] > 0) keep.push_back(k);
+  }
+  const torch::Tensor index = torch::tensor(keep, torch::kLong);
+  SampleBatch batch;
+  for (int h = 0; h < heads; ++h) {
+    const torch::Tensor v = learner_->values(h, critic_in).contiguous();
+    std::copy(v.data_ptr<float>(), v.data_ptr<float>() + v.numel(), values.begin());
+    const double gamma = critics[h].global_discount ? settings_.learn.gamma_global : settings_.learn.gamma;
+    compute_gae(buf.rewards(critics[h].reward), values, buf.done, used, a, gamma, settings_.learn.lambda, advantages,
+                returns);
+    const auto gather = [&](std::vector<float>& from) {
+      return torch::from_blob(from.data(), {static_cast<long>(from.size())}).index_select(0, index).clone();
+    };
+    batch.advantages.push_back(gather(advantages));
+    batch.returns.push_back(gather(returns));
+    batch.old_values.push_back(v.slice(0, 0, static_cast<long>(used) * a).index_select(0, index).clone());
+    batch.critic_inputs.push_back(critic_in.slice(0, 0, static_cast<long>(used) * a).index_select(0, index));
+  }
+  batch.observations = torch::from_blob(buf.observations.data(), {static_cast<long>(used) * a, buf.obs})
+                           .index_select(0, index)
+                           .clone();
+  batch.raw_actions =
+      torch::from_blob(buf.raw.data(), {static_cast<long>(used) * a, 3}).index_select(0, index).clone();
+  batch.log_probs = torch::from_blob(buf.log_probs.data(), {static_cast<long>(used) * a}).index_select(0, index).clone();
+  batch.modules = index.remainder(task_->size());
+  batch.noise = torch::from_blob(buf.noise.data(), {a}).index_select(0, index.remainder(a)).clone();
+
+  row.update(learner_->update(batch, rng_));
+  row.update(method_->stats());
+  ++iteration_;
+  agent_steps_ += static_cast<std::int64_t>(keep.size());
+  elapsed_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  row["iteration"] = iteration_;
+  row["agent_steps"] = agent_steps_;
+  row["samples"] = keep.size();
+  row["wall_seconds"] = elapsed_;
+  history_.push_back(row);
+  write_metrics();
+  return row;
+}
+
+void Trainer::collect(Buffers& buf, nlohmann::json& row) {
+  const int n = task_->size(), worlds = env_->worlds(), a = buf.agents, obs = buf.obs;
+  env_->reset(static_cast<std::uint64_t>(iteration_));
+  for (int b = 0; b < worlds; ++b) {
+    const std::span<float> coordination = std::span(buf.coordination).subspan(static_cast<std::size_t>(b) * n, n);
+    method_->begin_episode(coordination, std::span(buf.noise).subspan(static_cast<std::size_t>(b) * n, n), rng_);
+    env_->env(b).set_coordination(coordination);
+  }
+  std::fill(buf.valid.begin(), buf.valid.end(), 0.0f);
+  std::fill(buf.done.begin(), buf.done.end(), 1.0f);
+  for (auto* r : {&buf.reward_own, &buf.reward_mf, &buf.reward_mf_or_own, &buf.reward_global}) {
+    std::fill(r->begin(), r->end(), 0.0f);
+  }
+  std::vector<float> returns(a, 0.0f);
+  std::vector<EpisodeMetrics> finals;
+  const auto store_state = [&](int t) {
+    const auto o = env_->observations();
+    std::copy(o.begin(), o.end(), buf.observations.begin() + static_cast<std::ptrdiff_t>(t) * a * obs);
+    for (int b = 0; b < worlds; ++b) {
+      const auto nb = env_->env(b).neighbours();
+      std::copy(nb.begin(), nb.end(), buf.neighbours.begin() + static_cast<std::ptrdiff_t>(t) * a + b * n);
+    }
+  };
+  const float* log_std = learner_->actor()->log_std().data_ptr<float>();
+  int t = 0;
+  for (; t < buf.steps; ++t) {
+    bool any = false;
+    for (int b = 0; b < worlds; ++b) any = any || !env_->env(b).done();
+    if (!any) break;
+    store_state(t);
+    torch::Tensor mean;
+    {
+      torch::NoGradGuard no_grad;
+      mean = learner_->actor()->mean(
+          torch::from_blob(buf.observations.data() + static_cast<std::ptrdiff_t>(t) * a * obs, {a, obs})).contiguous();
+    }
+    const float* mu = mean.data_ptr<float>();
+    float* raw = buf.raw.data() + static_cast<std::ptrdiff_t>(t) * a * 3;
+    float* act = buf.clipped.data() + static_cast<std::ptrdiff_t>(t) * a * 3;
+    for (int k = 0; k < a; ++k) {
+      double lp = 0;
+      for (int c = 0; c < 3; ++c) {
+        const double z = standard_normal(rng_);
+        const double sigma = std::exp(static_cast<double>(log_std[c]));
+        raw[3 * k + c] = static_cast<float>(mu[3 * k + c] + sigma * z);
+        act[3 * k + c] = std::clamp(raw[3 * k + c], -1.0f, 1.0f);
+        lp += -0.5 * z * z - log_std[c] - 0.9189385332046727;
+      }
+      buf.log_probs[static_cast<std::size_t>(t) * a + k] = static_cast<float>(lp);
+    }
+    std::vector<std::uint8_t>& acting = buf.acting;
+    for (int b = 0; b < worlds; ++b) {
+      const Env& e = env_->env(b);
+      for (int i = 0; i < n; ++i) acting[b * n + i] = !e.done() && !(e.terminated_modules() & module_bit(i));
+    }
+    env_->step(std::span<const float>(act, static_cast<std::size_t>(a) * 3));
+    const auto r = env_->rewards(), r_mf = env_->mean_field_rewards(), r_g = env_->global_rewards();
+    for (int b = 0; b < worlds; ++b) {
+      const Env& e = env_->env(b);
+      const bool world_ended = e.done() && (env_->dones()[b] != 0);
+      if (world_ended) finals.push_back(env_->final_metrics(b));
+      for (int i = 0; i < n; ++i) {
+        const int k = b * n + i;
+        if (!acting[k]) continue;
+        const std::size_t at = static_cast<std::size_t>(t) * a + k;
+        buf.valid[at] = 1.0f;
+        buf.reward_own[at] = r[k];
+        buf.reward_mf[at] = r_mf[k];
+        buf.reward_mf_or_own[at] = e.neighbours()[i] == 0 ? r[k] : r_mf[k];
+        buf.reward_global[at] = r_g[b];
+        returns[k] += r[k];
+        const bool module_stopped = (e.terminated_modules() & module_bit(i)) != 0;
+        // Truncation at T_max is not an ending: the bootstrap row T carries on.
+        buf.done[at] = (e.done() && !e.truncated()) || module_stopped ? 1.0f : 0.0f;
+      }
+    }
+  }
+  store_state(t);
+  // Critic inputs for every stored state; MFPPO's add the neighbourhood means.
+  for (int s = 0; s <= t; ++s) {
+    for (int k = 0; k < a; ++k) {
+      const float* o = buf.observations.data() + (static_cast<std::ptrdiff_t>(s) * a + k) * obs;
+      float* c = buf.critic_inputs.data() + (static_cast<std::ptrdiff_t>(s) * a + k) * buf.critic_in;
+      std::copy(o, o + obs, c);
+      if (!method_->mean_field_critic_input()) continue;
+      std::fill(c + obs, c + buf.critic_in, 0.0f);
+      const ModuleMask m = buf.neighbours[static_cast<std::size_t>(s) * a + k];
+      const int count = mask_count(m);
+      if (count == 0) continue;
+      const int world_first = (k / n) * n;
+      for (ModuleMask rest = m; rest != 0; rest &= rest - 1) {
+        const int j = world_first + std::countr_zero(rest);
+        const float* oj = buf.observations.data() + (static_cast<std::ptrdiff_t>(s) * a + j) * obs;
+        for (int x = 0; x < obs; ++x) c[obs + x] += oj[x] / static_cast<float>(count);
+        if (s < t) {
+          const float* aj = buf.clipped.data() + (static_cast<std::ptrdiff_t>(s) * a + j) * 3;
+          for (int x = 0; x < 3; ++x) c[2 * obs + x] += aj[x] / static_cast<float>(count);
+        }
+      }
+    }
+  }
+  double mean_return = 0;
+  for (float v : returns) mean_return += v;
+  row["steps"] = t;
+  row["mean_return"] = mean_return / a;
+  std::vector<double> mc, at, cr;
+  for (const EpisodeMetrics& m : finals) {
+    mc.push_back(m.congruence);
+    at.push_back(m.average_time);
+    cr.push_back(m.conflict_rate);
+  }
+  row["MC"] = mean_sem(mc).mean;
+  row["AT"] = mean_sem(at).mean;
+  row["CR"] = mean_sem(cr).mean;
+  row["episodes"] = finals.size();
+}
+
+void Trainer::write_metrics() const {
+  static const char* columns[] = {"iteration", "agent_steps", "wall_seconds", "samples", "steps", "mean_return",
+                                  "MC", "AT", "CR", "policy_loss", "value_loss", "approx_kl", "clip_fraction",
+                                  "log_std", "meta_weight", "alpha_mean", "alpha_min", "alpha_max", "lcf_mean",
+                                  "lcf_std"};
+  std::ostringstream csv;
+  for (std::size_t c = 0; c < std::size(columns); ++c) csv << (c ? "," : "") << columns[c];
+  csv << '\n';
+  for (const nlohmann::json& row : history_) {
+    for (std::size_t c = 0; c < std::size(columns); ++c) {
+      csv << (c ? "," : "");
+      if (row.contains(columns[c])) csv << row[columns[c]].dump();
+    }
+    csv << '\n';
+  }
+  write_file_atomic(dir_ + "/metrics.csv", csv.str());
+}
+
+void Trainer::save_checkpoint() const {
+  std::ostringstream rng;
+  rng << rng_;
+  const CheckpointInfo info{seed_,       iteration_, agent_steps_, elapsed_, env_->observation_size(),
+                            run_settings_to_json(settings_), rng.str(), history_};
+  write_checkpoint(dir_ + "/checkpoint.pt", info, *learner_);
+}
+
+std::unique_ptr<Trainer> Trainer::resume(const std::string& dir) {
+  const std::string path = dir + "/checkpoint.pt";
+  torch::serialize::InputArchive archive;
+  const CheckpointInfo info = read_checkpoint(path, archive);
+  auto trainer = std::make_unique<Trainer>(run_settings_from_json(info.settings), info.seed, dir);
+  if (trainer->env_->observation_size() != info.observation_size) {
+    throw Error("checkpoint '" + path + "' has observation size " + std::to_string(info.observation_size) +
+                " but its settings give " + std::to_string(trainer->env_->observation_size()));
+  }
+  load_learner(path, archive, trainer->learner());
+  trainer->iteration_ = info.iteration;
+  trainer->agent_steps_ = info.agent_steps;
+  trainer->elapsed_ = info.elapsed;
+  trainer->history_ = info.history;
+  std::istringstream rng(info.rng_state);
+  rng >> trainer->rng_;
+  return trainer;
+}
+
+}  // namespace ffr

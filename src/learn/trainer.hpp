@@ -1,0 +1,72 @@
+#pragma once
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "env/batch_env.hpp"
+#include "env/task.hpp"
+#include "learn/learn_settings.hpp"
+#include "learn/method.hpp"
+#include "learn/ppo.hpp"
+
+namespace ffr {
+
+/// A training run (SPEC §8): each iteration resets every world to a fresh episode
+/// (seeded by run seed, world, iteration), collects it to the end with one batched forward
+/// pass per step, computes GAE per critic, and updates. Because an iteration starts from
+/// nothing but the seed, a checkpoint at an iteration boundary resumes exactly.
+class Trainer {
+ public:
+  /// A new run writing into `dir`.
+  Trainer(const RunSettings& settings, std::uint64_t seed, std::string dir);
+  ~Trainer();
+  /// Continues the run whose checkpoint is in `dir`.
+  static std::unique_ptr<Trainer> resume(const std::string& dir);
+
+  /// Trains until the step budget is spent or `stop` turns true; checkpoints every
+  /// learn.checkpoint_every iterations, at the end and on stop. Returns true if finished.
+  bool run(const std::atomic<bool>& stop, bool show_progress);
+
+  /// One iteration: collect, GAE, update. Returns its metrics row.
+  nlohmann::json iterate();
+  /// Writes `dir`/checkpoint.pt atomically.
+  void save_checkpoint() const;
+
+  std::int64_t agent_steps() const { return agent_steps_; }
+  int iteration() const { return iteration_; }
+  const std::vector<nlohmann::json>& history() const { return history_; }
+  PpoLearner& learner() { return *learner_; }
+  Method& method() { return *method_; }
+  const RunSettings& settings() const { return settings_; }
+
+ private:
+  struct Buffers;
+  void collect(Buffers& buf, nlohmann::json& row);
+  void write_metrics() const;
+
+  RunSettings settings_;
+  std::uint64_t seed_;
+  std::string dir_;
+  std::shared_ptr<const Task> task_;
+  std::unique_ptr<Method> method_;
+  std::unique_ptr<BatchEnv> env_;
+  std::unique_ptr<PpoLearner> learner_;
+  std::unique_ptr<Buffers> buffers_;
+  Rng rng_;
+  int iteration_ = 0;
+  std::int64_t agent_steps_ = 0;
+  double elapsed_ = 0;
+  std::vector<nlohmann::json> history_;
+};
+
+/// Size of the critics' input for a method: o, or [o; mean o_j; mean a_j] for MFPPO.
+int critic_input_size(const Method& method, int observation_size);
+
+/// Limits OpenBLAS to one thread (found at run time, so nothing links against it) and
+/// gives libtorch `torch_threads` intra-op threads. docs/benchmarks.md measures why.
+void configure_threads(int torch_threads);
+
+}  // namespace ffr

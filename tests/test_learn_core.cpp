@@ -1,0 +1,154 @@
+// The PPO core against hand computations, and the meta step's direction.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "learn/gae.hpp"
+#include "learn/method.hpp"
+#include "learn/networks.hpp"
+#include "learn/ppo.hpp"
+#include "learn/value_norm.hpp"
+
+namespace {
+
+using namespace ffr;
+
+TEST(Gae, MatchesHandComputationWithDoneAndBootstrap) {
+  // Two agents, three steps. Agent 0's episode ends after step 1; agent 1 runs on.
+  const std::vector<float> rewards = {1, 0.5f, 2, -1, 0, 1};  // [t][agent]
+  const std::vector<float> values = {0.5f, 1, 1, 0, 2, 0.5f, 3, 4};  // [t][agent], row 3 = bootstrap
+  const std::vector<float> dones = {0, 0, 1, 0, 0, 0};
+  const double g = 0.9, l = 0.8;
+  std::vector<float> adv(6), ret(6);
+  compute_gae(rewards, values, dones, 3, 2, g, l, adv, ret);
+  // Agent 0: t = 2 starts a new episode bootstrapped by values[3][0] = 3.
+  const double d02 = 0 + g * 3 - 2;
+  const double d01 = 2 + 0 - 1;  // done after step 1: no bootstrap
+  const double d00 = 1 + g * 1 - 0.5;
+  EXPECT_NEAR(adv[4], d02, 1e-6);
+  EXPECT_NEAR(adv[2], d01, 1e-6);
+  EXPECT_NEAR(adv[0], d00 + g * l * d01, 1e-6);
+  // Agent 1: no done; chain over all three steps.
+  const double d12 = 1 + g * 4 - 0.5, d11 = -1 + g * 0.5 - 0, d10 = 0.5 + g * 0 - 1;
+  EXPECT_NEAR(adv[5], d12, 1e-6);
+  EXPECT_NEAR(adv[3], d11 + g * l * d12, 1e-6);
+  EXPECT_NEAR(adv[1], d10 + g * l * (d11 + g * l * d12), 1e-5);
+  for (int k = 0; k < 6; ++k) EXPECT_NEAR(ret[k], adv[k] + values[k], 1e-6);
+}
+
+TEST(Gaussian, LogProbAndEntropyMatchClosedForm) {
+  const torch::Tensor mean = torch::tensor({{0.5f, -1.0f, 0.0f}});
+  const torch::Tensor log_std = torch::tensor({-0.5f, 0.0f, 0.3f});
+  const torch::Tensor a = torch::tensor({{1.0f, -1.0f, 2.0f}});
+  double expected = 0;
+  const double mu[] = {0.5, -1, 0}, ls[] = {-0.5, 0, 0.3}, x[] = {1, -1, 2};
+  for (int c = 0; c < 3; ++c) {
+    const double s = std::exp(ls[c]);
+    expected += -0.5 * std::pow((x[c] - mu[c]) / s, 2) - std::log(s) - 0.5 * std::log(2 * std::numbers::pi);
+  }
+  EXPECT_NEAR(gaussian_log_prob(mean, log_std, a).item<double>(), expected, 1e-5);
+  double entropy = 0;
+  for (double v : ls) entropy += 0.5 * std::log(2 * std::numbers::pi * std::exp(1.0)) + v;
+  EXPECT_NEAR(gaussian_entropy(log_std).item<double>(), entropy, 1e-5);
+}
+
+TEST(Surrogate, ClipsRatiosOnTheRightSide) {
+  // Ratios 1.5, 0.5, 1.1 with advantages +1, -1, +2 and epsilon 0.2:
+  // min(1.5, 1.2) = 1.2; min(-0.5, -0.8) = -0.8; min(2.2, 2.2) = 2.2.
+  const torch::Tensor old_lp = torch::zeros({3});
+  const torch::Tensor lp = torch::log(torch::tensor({1.5f, 0.5f, 1.1f}));
+  const torch::Tensor adv = torch::tensor({1.0f, -1.0f, 2.0f});
+  EXPECT_NEAR(clipped_surrogate_loss(lp, old_lp, adv, 0.2).item<double>(), -(1.2 - 0.8 + 2.2) / 3, 1e-5);
+}
+
+TEST(ValueNormalizer, RoundTripsAndTracksStatistics) {
+  ValueNormalizer norm;
+  const torch::Tensor x = torch::tensor({1.0f, 2.0f, 3.0f, 10.0f});
+  norm.update(x.slice(0, 0, 2));
+  norm.update(x.slice(0, 2, 4));
+  EXPECT_NEAR(norm.mean(), 4.0, 1e-9);
+  EXPECT_NEAR(norm.variance(), (9 + 4 + 1 + 36) / 4.0, 1e-9);
+  EXPECT_TRUE(torch::allclose(norm.denormalize(norm.normalize(x)), x, 1e-5, 1e-5));
+  ValueNormalizer copy;
+  copy.load_state(norm.state());
+  EXPECT_TRUE(torch::allclose(copy.normalize(x), norm.normalize(x)));
+}
+
+TEST(Standardize, KeepsItsStatistics) {
+  const Standardized s = standardize(torch::tensor({1.0f, 3.0f}));
+  EXPECT_NEAR(s.mean, 2.0, 1e-9);
+  EXPECT_NEAR(s.std, std::sqrt(2.0), 1e-6);
+  EXPECT_NEAR(s.values[1].item<double>(), 1 / std::sqrt(2.0), 1e-6);
+}
+
+/// A batch in which module 0's mean-field advantage equals the global advantage and
+/// module 1's is its negative, so raising alpha_0 (and lowering alpha_1) raises J_G.
+SampleBatch constructed_batch(int samples, int obs) {
+  torch::manual_seed(3);
+  SampleBatch b;
+  b.observations = torch::randn({samples, obs});
+  b.raw_actions = torch::randn({samples, 3}) * 0.5;
+  b.log_probs = torch::full({samples}, -2.0f);
+  b.modules = torch::arange(samples, torch::kLong).remainder(2);
+  b.noise = torch::zeros({samples});
+  const torch::Tensor own = torch::randn({samples});
+  const torch::Tensor global = torch::randn({samples});
+  const torch::Tensor sign = 1 - 2 * b.modules.to(torch::kFloat);
+  b.advantages = {own, global * sign, global};
+  for (int k = 0; k < 3; ++k) {
+    b.critic_inputs.push_back(b.observations);
+    b.returns.push_back(torch::zeros({samples}));
+    b.old_values.push_back(torch::zeros({samples}));
+  }
+  return b;
+}
+
+torch::Tensor alpha_after_update(const std::string& estimator, SampleBatch batch, int modules = 2) {
+  LearnSettings s;
+  s.algo = "appo";
+  s.meta_estimator = estimator;
+  s.hidden = 16;
+  s.epochs = 1;
+  s.meta_epochs = 1;
+  s.minibatch = static_cast<int>(batch.size());
+  auto method = make_method(s, modules);
+  torch::manual_seed(1);
+  PpoLearner learner(s, *method, static_cast<int>(batch.observations.size(1)), static_cast<int>(batch.observations.size(1)));
+  // Act as the behaviour policy: stored log-probs are the actor's own.
+  {
+    torch::NoGradGuard no_grad;
+    batch.log_probs = gaussian_log_prob(learner.actor()->mean(batch.observations), learner.actor()->log_std(),
+                                        batch.raw_actions);
+  }
+  Rng rng(5);
+  learner.update(batch, rng);
+  return torch::tanh(method->coordination_parameters()[0]).detach();
+}
+
+TEST(MetaStep, ExactEstimatorRaisesAlphaWhereItHelpsTheGlobalObjective) {
+  const torch::Tensor alpha = alpha_after_update("exact", constructed_batch(512, 6));
+  EXPECT_GT(alpha[0].item<double>(), 0.0);
+  EXPECT_LT(alpha[1].item<double>(), 0.0);
+}
+
+TEST(MetaStep, EstimatorsAgreeInSignWithHomogeneousAlpha) {
+  // One alpha shared by every sample and a constant A^MF: the per-sample estimator's
+  // sum_t s_t A^MF equals the factorised n mean(s) A^MF, so the double-backward weights
+  // and CoPO's dot product must move alpha the same way, and flipping A^MF flips it.
+  std::vector<double> exact, copo;
+  for (float level : {1.0f, -1.0f}) {
+    SampleBatch b = constructed_batch(512, 6);
+    b.modules = torch::zeros({b.size()}, torch::kLong);
+    b.advantages[1] = torch::full({b.size()}, level);
+    exact.push_back(alpha_after_update("exact", b, 1)[0].item<double>());
+    copo.push_back(alpha_after_update("copo", b, 1)[0].item<double>());
+  }
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_NE(exact[k], 0.0);
+    EXPECT_EQ(exact[k] > 0, copo[k] > 0) << "level " << (k == 0 ? 1 : -1);
+  }
+  EXPECT_NE(exact[0] > 0, exact[1] > 0);
+}
+
+}  // namespace

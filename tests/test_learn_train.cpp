@@ -1,0 +1,160 @@
+// Training end to end on small tasks: it learns, checkpoints round-trip, resume is exact.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "analysis/rollout.hpp"
+#include "env/error.hpp"
+#include "env/observation.hpp"
+#include "learn/policy.hpp"
+#include "learn/trainer.hpp"
+
+namespace {
+
+using namespace ffr;
+namespace fs = std::filesystem;
+
+fs::path scratch(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("ffr_learn_" + std::to_string(::getpid()) + "_" + name);
+  fs::remove_all(p);
+  return p;
+}
+
+RunSettings tiny(const std::string& algo) {
+  RunSettings s;
+  s.env.task.modules = 6;
+  s.env.episode.t_max = 40;
+  s.learn.algo = algo;
+  s.learn.worlds = 2;
+  s.learn.env_threads = 1;
+  s.learn.hidden = 16;
+  s.learn.minibatch = 128;
+  s.learn.epochs = 2;
+  return s;
+}
+
+std::vector<torch::Tensor> actor_parameters(Trainer& t) {
+  std::vector<torch::Tensor> out;
+  for (const auto& p : t.learner().actor()->parameters()) out.push_back(p.detach().clone());
+  return out;
+}
+
+TEST(Training, ResumeEqualsAnUninterruptedRun) {
+  for (const std::string algo : {"appo", "copo", "mfppo"}) {
+    const fs::path a = scratch("straight_" + algo), b = scratch("resumed_" + algo);
+    Trainer straight(tiny(algo), 7, a.string());
+    straight.iterate();
+    straight.iterate();
+    {
+      Trainer first(tiny(algo), 7, b.string());
+      fs::create_directories(b);
+      first.iterate();
+      first.save_checkpoint();
+    }
+    auto resumed = Trainer::resume(b.string());
+    EXPECT_EQ(resumed->iteration(), 1);
+    resumed->iterate();
+    const auto pa = actor_parameters(straight), pb = actor_parameters(*resumed);
+    ASSERT_EQ(pa.size(), pb.size());
+    for (std::size_t k = 0; k < pa.size(); ++k) EXPECT_TRUE(torch::equal(pa[k], pb[k])) << algo << " parameter " << k;
+    for (const char* key : {"mean_return", "MC", "CR", "policy_loss", "value_loss"}) {
+      EXPECT_EQ(straight.history().back()[key], resumed->history().back()[key]) << algo << " " << key;
+    }
+    fs::remove_all(a);
+    fs::remove_all(b);
+  }
+}
+
+TEST(Training, CheckpointRoundTripGivesIdenticalDeterministicActions) {
+  const fs::path dir = scratch("roundtrip");
+  Trainer t(tiny("appo"), 3, dir.string());
+  fs::create_directories(dir);
+  t.iterate();
+  t.save_checkpoint();
+  const RunSettings s = tiny("appo");
+  auto task = std::make_shared<const Task>(make_task(s.env.task, s.env.world.radius));
+  Env env(task, s.env);
+  env.reset(11);
+  PolicyController policy(dir.string(), true, observation_size(s.env.observation));
+  policy.begin_episode(env, 11);
+  std::vector<float> from_file(env.size() * 3);
+  policy.act(env, from_file);
+  torch::NoGradGuard no_grad;
+  const auto obs = env.observations();
+  const torch::Tensor mean =
+      t.learner().actor()->mean(torch::from_blob(const_cast<float*>(obs.data()), {env.size(), env.observation_size()}))
+          .clamp(-1, 1)
+          .contiguous();
+  for (int k = 0; k < env.size() * 3; ++k) EXPECT_EQ(from_file[k], mean.data_ptr<float>()[k]);
+  fs::remove_all(dir);
+}
+
+TEST(Training, TruncatedOrForeignCheckpointGivesAClearError) {
+  const fs::path dir = scratch("truncated");
+  Trainer t(tiny("ippo1"), 3, dir.string());
+  fs::create_directories(dir);
+  t.iterate();
+  t.save_checkpoint();
+  const fs::path file = dir / "checkpoint.pt";
+  fs::resize_file(file, fs::file_size(file) / 2);
+  try {
+    PolicyController p(dir.string(), true, 0);
+    FAIL() << "a truncated checkpoint loaded";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("checkpoint.pt"));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("not a readable ffr checkpoint"));
+  }
+  std::ofstream(dir / "other.pt") << "not a zip archive at all";
+  EXPECT_THROW(PolicyController((dir / "other.pt").string(), true, 0), Error);
+  EXPECT_THROW(Trainer::resume((dir / "missing").string()), Error);
+  fs::remove_all(dir);
+}
+
+TEST(Training, ObservationSizeMismatchIsRefused) {
+  const fs::path dir = scratch("obs");
+  Trainer t(tiny("ippo1"), 3, dir.string());
+  fs::create_directories(dir);
+  t.iterate();
+  t.save_checkpoint();
+  try {
+    PolicyController p(dir.string(), true, 13 + 8 * 4);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("observation size"));
+  }
+  fs::remove_all(dir);
+}
+
+/// Mean congruence of the sampling policy over 8 fixed-seed episodes. Sampling, because
+/// an untrained mean holds every latch (|delta| < 0.5) and so scores a still structure.
+double sampled_congruence(const std::string& policy_dir, const RunSettings& s) {
+  auto task = std::make_shared<const Task>(make_task(s.env.task, s.env.world.radius));
+  PolicyController policy(policy_dir, false, observation_size(s.env.observation));
+  const RolloutResult r = run_rollout(task, s.env, policy, {8, 99, false}, false);
+  return r.summary.congruence.mean;
+}
+
+TEST(Training, ShortTrainingImprovesCongruence) {
+  RunSettings s;
+  s.env.task.modules = 6;
+  s.env.episode.t_max = 60;
+  s.learn.algo = "appo";
+  s.learn.worlds = 8;
+  s.learn.env_threads = 2;
+  s.learn.steps = 300'000;
+  const fs::path dir = scratch("learns");
+  Trainer t(s, 1, dir.string());
+  fs::create_directories(dir);
+  t.save_checkpoint();  // the untrained policy
+  const double before = sampled_congruence(dir.string(), s);
+  std::atomic<bool> stop{false};
+  t.run(stop, false);
+  const double after = sampled_congruence(dir.string(), s);
+  std::printf("congruence before %.1f, after %.1f\n", before, after);
+  EXPECT_GT(after, before + 10.0);
+  fs::remove_all(dir);
+}
+
+}  // namespace
