@@ -23,6 +23,7 @@ EnvSettings steady_settings() {
   s.episode.t_max = 1 << 30;
   s.episode.termination = "fixed";
   s.episode.fixed_steps = 1 << 30;
+  s.task.jitter = 0.0;  // the raw loop starts from the exact lattice too
   return s;
 }
 

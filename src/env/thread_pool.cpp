@@ -1,6 +1,19 @@
 #include "env/thread_pool.hpp"
 
 namespace ffr {
+namespace {
+
+/// Spins for a while on `done()`, yielding; true if it became true.
+template <class Done>
+bool spin_until(Done done) {
+  for (int k = 0; k < 20000; ++k) {
+    if (done()) return true;
+    if (k > 200) std::this_thread::yield();
+  }
+  return done();
+}
+
+}  // namespace
 
 ThreadPool::ThreadPool(int threads) {
   for (int shard = 1; shard < threads; ++shard) workers_.emplace_back([this, shard] { work(shard); });
@@ -9,7 +22,7 @@ ThreadPool::ThreadPool(int threads) {
 ThreadPool::~ThreadPool() {
   {
     std::lock_guard lock(mutex_);
-    stop_ = true;
+    stop_.store(true);
   }
   start_.notify_all();
   for (std::thread& t : workers_) t.join();
@@ -23,8 +36,8 @@ void ThreadPool::run(const std::function<void(int)>& fn) {
   {
     std::lock_guard lock(mutex_);
     job_ = &fn;
-    pending_ = static_cast<int>(workers_.size());
-    ++generation_;
+    pending_.store(static_cast<int>(workers_.size()));
+    generation_.fetch_add(1, std::memory_order_release);
   }
   start_.notify_all();
   std::exception_ptr own_error;
@@ -33,8 +46,10 @@ void ThreadPool::run(const std::function<void(int)>& fn) {
   } catch (...) {
     own_error = std::current_exception();
   }
-  std::unique_lock lock(mutex_);
-  finish_.wait(lock, [this] { return pending_ == 0; });
+  if (!spin_until([this] { return pending_.load(std::memory_order_acquire) == 0; })) {
+    while (pending_.load(std::memory_order_acquire) != 0) std::this_thread::yield();
+  }
+  std::lock_guard lock(mutex_);
   job_ = nullptr;
   std::exception_ptr error = own_error ? own_error : error_;
   error_ = nullptr;
@@ -44,12 +59,16 @@ void ThreadPool::run(const std::function<void(int)>& fn) {
 void ThreadPool::work(int shard) {
   std::uint64_t seen = 0;
   for (;;) {
+    const auto ready = [&] { return stop_.load() || generation_.load(std::memory_order_acquire) != seen; };
+    if (!spin_until(ready)) {
+      std::unique_lock lock(mutex_);
+      start_.wait(lock, ready);
+    }
+    if (stop_.load()) return;
     const std::function<void(int)>* job;
     {
-      std::unique_lock lock(mutex_);
-      start_.wait(lock, [&] { return stop_ || generation_ != seen; });
-      if (stop_) return;
-      seen = generation_;
+      std::lock_guard lock(mutex_);
+      seen = generation_.load();
       job = job_;
     }
     std::exception_ptr error;
@@ -58,12 +77,11 @@ void ThreadPool::work(int shard) {
     } catch (...) {
       error = std::current_exception();
     }
-    {
+    if (error) {
       std::lock_guard lock(mutex_);
-      if (error && !error_) error_ = error;
-      --pending_;
+      if (!error_) error_ = error;
     }
-    finish_.notify_one();
+    pending_.fetch_sub(1, std::memory_order_acq_rel);
   }
 }
 

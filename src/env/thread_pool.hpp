@@ -1,6 +1,7 @@
 #pragma once
 #include <atomic>
 #include <condition_variable>
+#include <cstdint>
 #include <exception>
 #include <functional>
 #include <mutex>
@@ -10,7 +11,9 @@
 namespace ffr {
 
 /// A fixed pool that runs fn(shard) for shards 0..threads-1 and waits for all of them.
-/// The caller's thread takes shard 0, so a pool of one thread runs inline.
+/// The caller's thread takes shard 0, so a pool of one thread runs inline. Jobs come
+/// every few hundred microseconds in a training loop, so waiting threads spin briefly
+/// before they sleep: a sleeping thread takes tens of microseconds to wake on a VM.
 class ThreadPool {
  public:
   explicit ThreadPool(int threads);
@@ -28,11 +31,11 @@ class ThreadPool {
 
   std::vector<std::thread> workers_;
   std::mutex mutex_;
-  std::condition_variable start_, finish_;
+  std::condition_variable start_;
   const std::function<void(int)>* job_ = nullptr;
-  std::uint64_t generation_ = 0;
-  int pending_ = 0;
-  bool stop_ = false;
+  std::atomic<std::uint64_t> generation_{0};
+  std::atomic<int> pending_{0};
+  std::atomic<bool> stop_{false};
   std::exception_ptr error_;
 };
 
