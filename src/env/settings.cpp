@@ -15,38 +15,38 @@ namespace {
 struct EnvSettingsFields {
   template <class Settings, class Visit>
   void operator()(Settings& s, Visit&& visit) const {
-  visit("world", "radius", s.world.radius);
-  visit("world", "mass", s.world.mass);
-  visit("world", "linear_damping", s.world.linear_damping);
-  visit("world", "f_max", s.world.f_max);
-  visit("world", "v_max", s.world.v_max);
-  visit("world", "dt", s.world.dt);
-  visit("world", "substeps", s.world.substeps);
-  visit("world", "velocity_iterations", s.world.velocity_iterations);
-  visit("world", "position_iterations", s.world.position_iterations);
-  visit("world", "c_tol", s.world.c_tol);
-  visit("world", "module_friction", s.world.module_friction);
-  visit("faults", "latch_break_force", s.faults.latch_break_force);
-  visit("faults", "dead_motor_module", s.faults.dead_motor_module);
-  visit("faults", "dead_motor_step", s.faults.dead_motor_step);
-  visit("faults", "sensor_noise", s.faults.sensor_noise);
-  visit("faults", "message_loss", s.faults.message_loss);
-  visit("task", "name", s.task.name);
-  visit("task", "start", s.task.start);
-  visit("task", "target", s.task.target);
-  visit("task", "modules", s.task.modules);
-  visit("task", "jitter", s.task.jitter);
-  visit("task", "center_target", s.task.center_target);
-  visit("observation", "sensing_radius", s.observation.sensing_radius);
-  visit("observation", "neighbours", s.observation.neighbours);
-  visit("reward", "c_p", s.reward.c_p);
-  visit("reward", "c_q", s.reward.c_q);
-  visit("reward", "c_t", s.reward.c_t);
-  visit("conflicts", "collision_speed", s.conflicts.collision_speed);
-  visit("episode", "t_max", s.episode.t_max);
-  visit("episode", "termination", s.episode.termination);
-  visit("episode", "fixed_steps", s.episode.fixed_steps);
-  visit("episode", "tau", s.episode.tau);
+    visit("world", "radius", s.world.radius);
+    visit("world", "mass", s.world.mass);
+    visit("world", "linear_damping", s.world.linear_damping);
+    visit("world", "f_max", s.world.f_max);
+    visit("world", "v_max", s.world.v_max);
+    visit("world", "dt", s.world.dt);
+    visit("world", "substeps", s.world.substeps);
+    visit("world", "velocity_iterations", s.world.velocity_iterations);
+    visit("world", "position_iterations", s.world.position_iterations);
+    visit("world", "c_tol", s.world.c_tol);
+    visit("world", "module_friction", s.world.module_friction);
+    visit("faults", "latch_break_force", s.faults.latch_break_force);
+    visit("faults", "dead_motor_module", s.faults.dead_motor_module);
+    visit("faults", "dead_motor_step", s.faults.dead_motor_step);
+    visit("faults", "sensor_noise", s.faults.sensor_noise);
+    visit("faults", "message_loss", s.faults.message_loss);
+    visit("task", "name", s.task.name);
+    visit("task", "start", s.task.start);
+    visit("task", "target", s.task.target);
+    visit("task", "modules", s.task.modules);
+    visit("task", "jitter", s.task.jitter);
+    visit("task", "center_target", s.task.center_target);
+    visit("observation", "sensing_radius", s.observation.sensing_radius);
+    visit("observation", "neighbours", s.observation.neighbours);
+    visit("reward", "c_p", s.reward.c_p);
+    visit("reward", "c_q", s.reward.c_q);
+    visit("reward", "c_t", s.reward.c_t);
+    visit("conflicts", "collision_speed", s.conflicts.collision_speed);
+    visit("episode", "t_max", s.episode.t_max);
+    visit("episode", "termination", s.episode.termination);
+    visit("episode", "fixed_steps", s.episode.fixed_steps);
+    visit("episode", "tau", s.episode.tau);
   }
 };
 
@@ -88,16 +88,14 @@ void validate(const EnvSettings& s) {
   require(f.message_loss >= 0 && f.message_loss < 1, "faults.message_loss", "must be in [0, 1)", f.message_loss);
   require(s.task.modules >= 1 && s.task.modules <= 64, "task.modules", "must be in [1, 64]", s.task.modules);
   require(s.task.jitter >= 0 && s.task.jitter < 0.25, "task.jitter", "must be in [0, 0.25)", s.task.jitter);
-  require(s.observation.sensing_radius > 0, "observation.sensing_radius", "must be > 0",
-          s.observation.sensing_radius);
+  require(s.observation.sensing_radius > 0, "observation.sensing_radius", "must be > 0", s.observation.sensing_radius);
   require(s.observation.neighbours >= 0 && s.observation.neighbours <= 63, "observation.neighbours",
           "must be in [0, 63]", s.observation.neighbours);
   for (const auto& [key, value] : {std::pair{"reward.c_p", s.reward.c_p}, std::pair{"reward.c_q", s.reward.c_q},
                                    std::pair{"reward.c_t", s.reward.c_t}}) {
     require(std::isfinite(value), key, "must be finite", value);
   }
-  require(s.conflicts.collision_speed > 0, "conflicts.collision_speed", "must be > 0",
-          s.conflicts.collision_speed);
+  require(s.conflicts.collision_speed > 0, "conflicts.collision_speed", "must be > 0", s.conflicts.collision_speed);
   require(s.episode.t_max >= 1, "episode.t_max", "must be >= 1", s.episode.t_max);
   require(s.episode.fixed_steps >= 1, "episode.fixed_steps", "must be >= 1", s.episode.fixed_steps);
   require(s.episode.tau > 0, "episode.tau", "must be > 0", s.episode.tau);

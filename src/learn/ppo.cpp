@@ -14,12 +14,22 @@ void copy_parameters(const torch::nn::Module& from, torch::nn::Module& to) {
 
 double dot(const std::vector<torch::Tensor>& a, const std::vector<torch::Tensor>& b) {
   double sum = 0;
-  for (std::size_t k = 0; k < a.size(); ++k) sum += (a[k].to(torch::kDouble) * b[k].to(torch::kDouble)).sum().item<double>();
+  for (std::size_t k = 0; k < a.size(); ++k)
+    sum += (a[k].to(torch::kDouble) * b[k].to(torch::kDouble)).sum().item<double>();
   return sum;
 }
 
 std::vector<double> initial_log_std(const LearnSettings& s) {
   return {s.log_std_init, s.log_std_init, s.link_log_std_init};
+}
+
+/// Calls fn(indices) for every minibatch of `epochs` shuffled passes over n samples.
+template <class Fn>
+void for_each_minibatch(long n, int size, int epochs, Rng& rng, Fn fn) {
+  for (int epoch = 0; epoch < epochs; ++epoch) {
+    const torch::Tensor order = permutation(n, rng);
+    for (long start = 0; start < n; start += size) fn(order.slice(0, start, std::min(n, start + size)));
+  }
 }
 
 }  // namespace
@@ -55,8 +65,8 @@ PpoLearner::PpoLearner(const LearnSettings& settings, Method& method, int observ
     critics_.emplace_back(critic_input_size, 1, settings.hidden, settings.layers, 1.0);
     normalizers_.emplace_back();
   }
-  optimizer_ = std::make_unique<torch::optim::Adam>(
-      network_parameters(), torch::optim::AdamOptions(settings.lr).eps(settings.adam_eps));
+  optimizer_ = std::make_unique<torch::optim::Adam>(network_parameters(),
+                                                    torch::optim::AdamOptions(settings.lr).eps(settings.adam_eps));
   const auto coordination = method.coordination_parameters();
   if (!coordination.empty()) {
     meta_optimizer_ = std::make_unique<torch::optim::Adam>(coordination, torch::optim::AdamOptions(settings.meta_lr));
@@ -97,40 +107,36 @@ nlohmann::json PpoLearner::update(const SampleBatch& b, Rng& rng) {
   const auto parameters = network_parameters();
   double policy_loss_sum = 0, value_loss_sum = 0, kl_sum = 0, clipped_sum = 0;
   int minibatches = 0;
-  for (int epoch = 0; epoch < s_.epochs; ++epoch) {
-    const torch::Tensor order = permutation(n, rng);
-    for (long start = 0; start < n; start += s_.minibatch) {
-      const torch::Tensor idx = order.slice(0, start, std::min(n, start + s_.minibatch));
-      const torch::Tensor old_log_probs = b.log_probs.index_select(0, idx);
-      const torch::Tensor log_probs = gaussian_log_prob(actor_->mean(b.observations.index_select(0, idx)),
-                                                        actor_->log_std(), b.raw_actions.index_select(0, idx));
-      const torch::Tensor policy_loss =
-          clipped_surrogate_loss(log_probs, old_log_probs, policy_advantage.values.index_select(0, idx), s_.clip);
-      torch::Tensor value_loss = torch::zeros({});
-      for (int k = 0; k < heads; ++k) {
-        const torch::Tensor v = critics_[k]->forward(b.critic_inputs[k].index_select(0, idx)).squeeze(-1);
-        const torch::Tensor v_old = old_values[k].index_select(0, idx);
-        const torch::Tensor target = targets[k].index_select(0, idx);
-        const torch::Tensor v_clipped = v_old + (v - v_old).clamp(-s_.value_clip, s_.value_clip);
-        value_loss = value_loss + torch::max((v - target).pow(2), (v_clipped - target).pow(2)).mean();
-      }
-      const torch::Tensor loss =
-          policy_loss + s_.value_coef * value_loss - s_.entropy_coef * gaussian_entropy(actor_->log_std());
-      optimizer_->zero_grad();
-      loss.backward();
-      torch::nn::utils::clip_grad_norm_(parameters, s_.max_grad_norm);
-      optimizer_->step();
-      {
-        torch::NoGradGuard no_grad;
-        const torch::Tensor log_ratio = log_probs.detach() - old_log_probs;
-        kl_sum += ((log_ratio.exp() - 1) - log_ratio).mean().item<double>();
-        clipped_sum += ((log_ratio.exp() - 1).abs() > s_.clip).to(torch::kFloat).mean().item<double>();
-      }
-      policy_loss_sum += policy_loss.item<double>();
-      value_loss_sum += value_loss.item<double>();
-      ++minibatches;
+  for_each_minibatch(n, s_.minibatch, s_.epochs, rng, [&](const torch::Tensor& idx) {
+    const torch::Tensor old_log_probs = b.log_probs.index_select(0, idx);
+    const torch::Tensor log_probs = gaussian_log_prob(actor_->mean(b.observations.index_select(0, idx)),
+                                                      actor_->log_std(), b.raw_actions.index_select(0, idx));
+    const torch::Tensor policy_loss =
+        clipped_surrogate_loss(log_probs, old_log_probs, policy_advantage.values.index_select(0, idx), s_.clip);
+    torch::Tensor value_loss = torch::zeros({});
+    for (int k = 0; k < heads; ++k) {
+      const torch::Tensor v = critics_[k]->forward(b.critic_inputs[k].index_select(0, idx)).squeeze(-1);
+      const torch::Tensor v_old = old_values[k].index_select(0, idx);
+      const torch::Tensor target = targets[k].index_select(0, idx);
+      const torch::Tensor v_clipped = v_old + (v - v_old).clamp(-s_.value_clip, s_.value_clip);
+      value_loss = value_loss + torch::max((v - target).pow(2), (v_clipped - target).pow(2)).mean();
     }
-  }
+    const torch::Tensor loss =
+        policy_loss + s_.value_coef * value_loss - s_.entropy_coef * gaussian_entropy(actor_->log_std());
+    optimizer_->zero_grad();
+    loss.backward();
+    torch::nn::utils::clip_grad_norm_(parameters, s_.max_grad_norm);
+    optimizer_->step();
+    {
+      torch::NoGradGuard no_grad;
+      const torch::Tensor log_ratio = log_probs.detach() - old_log_probs;
+      kl_sum += ((log_ratio.exp() - 1) - log_ratio).mean().item<double>();
+      clipped_sum += ((log_ratio.exp() - 1).abs() > s_.clip).to(torch::kFloat).mean().item<double>();
+    }
+    policy_loss_sum += policy_loss.item<double>();
+    value_loss_sum += value_loss.item<double>();
+    ++minibatches;
+  });
   nlohmann::json stats = {{"policy_loss", policy_loss_sum / minibatches},
                           {"value_loss", value_loss_sum / minibatches},
                           {"approx_kl", kl_sum / minibatches},
@@ -154,42 +160,38 @@ nlohmann::json PpoLearner::meta_step(const SampleBatch& b, const Standardized& p
   const bool exact = s_.meta_estimator == "exact";
   double weight_sum = 0;
   int minibatches = 0;
-  for (int epoch = 0; epoch < s_.meta_epochs; ++epoch) {
-    const torch::Tensor order = permutation(n, rng);
-    for (long start = 0; start < n; start += s_.minibatch) {
-      const torch::Tensor idx = order.slice(0, start, std::min(n, start + s_.minibatch));
-      const torch::Tensor obs = b.observations.index_select(0, idx);
-      const torch::Tensor raw = b.raw_actions.index_select(0, idx);
-      const torch::Tensor new_log_probs = gaussian_log_prob(actor_->mean(obs), actor_->log_std(), raw);
-      const torch::Tensor l_new = clipped_surrogate_loss(new_log_probs, b.log_probs.index_select(0, idx),
-                                                         global_advantage.index_select(0, idx), s_.clip);
-      std::vector<torch::Tensor> g_objective = torch::autograd::grad({l_new}, new_parameters);
-      for (torch::Tensor& g : g_objective) g = -g;
-      const torch::Tensor old_log_probs = gaussian_log_prob(old_actor->mean(obs), old_actor->log_std(), raw);
-      torch::Tensor weights;
-      if (exact) {
-        const torch::Tensor w = torch::ones({idx.size(0)}, torch::requires_grad());
-        const auto g_w = torch::autograd::grad({(w * old_log_probs).sum()}, old_parameters, {}, true, true);
-        torch::Tensor d = torch::zeros({});
-        for (std::size_t k = 0; k < g_w.size(); ++k) d = d + (g_w[k] * g_objective[k]).sum();
-        weights = torch::autograd::grad({d}, {w})[0].detach();
-      } else {
-        const auto g_old = torch::autograd::grad({old_log_probs.mean()}, old_parameters);
-        weights = torch::full({idx.size(0)}, dot(g_objective, g_old));
-      }
-      std::vector<torch::Tensor> advantages;
-      for (const torch::Tensor& a : b.advantages) advantages.push_back(a.index_select(0, idx));
-      const torch::Tensor modules = b.modules.index_select(0, idx), noise = b.noise.index_select(0, idx);
-      const torch::Tensor coordinated =
-          (method_.policy_advantage({advantages, modules, noise}) - policy_advantage.mean) / policy_advantage.std;
-      const torch::Tensor loss = -(weights * coordinated).mean();
-      meta_optimizer_->zero_grad();
-      loss.backward();
-      meta_optimizer_->step();
-      weight_sum += weights.mean().item<double>();
-      ++minibatches;
+  for_each_minibatch(n, s_.minibatch, s_.meta_epochs, rng, [&](const torch::Tensor& idx) {
+    const torch::Tensor obs = b.observations.index_select(0, idx);
+    const torch::Tensor raw = b.raw_actions.index_select(0, idx);
+    const torch::Tensor new_log_probs = gaussian_log_prob(actor_->mean(obs), actor_->log_std(), raw);
+    const torch::Tensor l_new = clipped_surrogate_loss(new_log_probs, b.log_probs.index_select(0, idx),
+                                                       global_advantage.index_select(0, idx), s_.clip);
+    std::vector<torch::Tensor> g_objective = torch::autograd::grad({l_new}, new_parameters);
+    for (torch::Tensor& g : g_objective) g = -g;
+    const torch::Tensor old_log_probs = gaussian_log_prob(old_actor->mean(obs), old_actor->log_std(), raw);
+    torch::Tensor weights;
+    if (exact) {
+      const torch::Tensor w = torch::ones({idx.size(0)}, torch::requires_grad());
+      const auto g_w = torch::autograd::grad({(w * old_log_probs).sum()}, old_parameters, {}, true, true);
+      torch::Tensor d = torch::zeros({});
+      for (std::size_t k = 0; k < g_w.size(); ++k) d = d + (g_w[k] * g_objective[k]).sum();
+      weights = torch::autograd::grad({d}, {w})[0].detach();
+    } else {
+      const auto g_old = torch::autograd::grad({old_log_probs.mean()}, old_parameters);
+      weights = torch::full({idx.size(0)}, dot(g_objective, g_old));
     }
-  }
+    std::vector<torch::Tensor> advantages;
+    for (const torch::Tensor& a : b.advantages) advantages.push_back(a.index_select(0, idx));
+    const torch::Tensor modules = b.modules.index_select(0, idx), noise = b.noise.index_select(0, idx);
+    const torch::Tensor coordinated =
+        (method_.policy_advantage({advantages, modules, noise}) - policy_advantage.mean) / policy_advantage.std;
+    const torch::Tensor loss = -(weights * coordinated).mean();
+    meta_optimizer_->zero_grad();
+    loss.backward();
+    meta_optimizer_->step();
+    weight_sum += weights.mean().item<double>();
+    ++minibatches;
+  });
   return {{"meta_weight", minibatches > 0 ? weight_sum / minibatches : 0.0}};
 }
 
@@ -206,7 +208,8 @@ void PpoLearner::save(torch::serialize::OutputArchive& archive) const {
   }
   put("optimizer", *optimizer_);
   const auto coordination = method_.coordination_parameters();
-  for (std::size_t k = 0; k < coordination.size(); ++k) archive.write("coordination" + std::to_string(k), coordination[k]);
+  for (std::size_t k = 0; k < coordination.size(); ++k)
+    archive.write("coordination" + std::to_string(k), coordination[k]);
   if (meta_optimizer_) put("meta_optimizer", *meta_optimizer_);
 }
 
