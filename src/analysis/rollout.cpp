@@ -80,7 +80,7 @@ RolloutResult run_rollout(std::shared_ptr<const Task> task, const EnvSettings& s
   }
   env.record_into(nullptr);
   result.summary = summarize(result.metrics, 1);
-  if (show_progress) progress.finish();
+  if (show_progress) progress.finish(options.episodes);
   return result;
 }
 

@@ -32,7 +32,7 @@ void Progress::update(std::int64_t done, const std::string& extra) {
   print(done, extra, false);
 }
 
-void Progress::finish(const std::string& extra) { print(total_, extra, true); }
+void Progress::finish(std::int64_t done, const std::string& extra) { print(done, extra, true); }
 
 void Progress::print(std::int64_t done, const std::string& extra, bool final_line) {
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();

@@ -12,8 +12,8 @@ class Progress {
   Progress(std::string label, std::int64_t total, std::string unit);
   /// Reports that `done` units are finished; `extra` is appended to the line.
   void update(std::int64_t done, const std::string& extra = "");
-  /// Prints the final line.
-  void finish(const std::string& extra = "");
+  /// Prints the final line with the units actually done (fewer than total if stopped).
+  void finish(std::int64_t done, const std::string& extra = "");
 
  private:
   void print(std::int64_t done, const std::string& extra, bool final_line);

@@ -104,7 +104,7 @@ bool Trainer::run(const std::atomic<bool>& stop, bool show_progress) {
     if (iteration_ % settings_.learn.checkpoint_every == 0) save_checkpoint();
   }
   save_checkpoint();
-  if (show_progress) progress.finish();
+  if (show_progress) progress.finish(agent_steps_);
   return agent_steps_ >= budget;
 }
 
