@@ -10,5 +10,5 @@ if [ "${FFR_SANITIZE:-0}" = 1 ]; then
   build="$root/build-sanitize"
   extra+=(-DFFR_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFFR_BUILD_BENCH=OFF)
 fi
-CI=true "$root/scripts/build.sh" "$build" "${extra[@]}"
+"$root/scripts/build.sh" "$build" "${extra[@]}"
 ctest --test-dir "$build" --output-on-failure -j "$(nproc)"
