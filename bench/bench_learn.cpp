@@ -1,0 +1,76 @@
+// Training cost: end-to-end agent-steps/s of whole iterations (collection, GAE, PPO epochs,
+// meta step), and the PPO update's cost per 1,000 samples at 1 and 2 libtorch threads.
+#include <benchmark/benchmark.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+
+#include "learn/trainer.hpp"
+
+namespace {
+
+using namespace ffr;
+
+RunSettings r2t12(const std::string& algo, int torch_threads) {
+  RunSettings s;
+  s.env.task.modules = 12;
+  s.learn.algo = algo;
+  s.learn.torch_threads = torch_threads;
+  return s;
+}
+
+std::string scratch() {
+  const auto dir = std::filesystem::temp_directory_path() / ("ffr_bench_learn_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+/// Arg: libtorch threads. One iteration = 16 worlds x 12 modules until their episodes end.
+void train_iteration(benchmark::State& state, const std::string& algo) {
+  Trainer trainer(r2t12(algo, static_cast<int>(state.range(0))), 1, scratch());
+  std::int64_t samples = 0;
+  for (auto _ : state) {
+    const std::int64_t before = trainer.agent_steps();
+    trainer.iterate();
+    samples += trainer.agent_steps() - before;
+  }
+  state.counters["agent_steps/s"] = benchmark::Counter(static_cast<double>(samples), benchmark::Counter::kIsRate);
+  state.counters["samples/iteration"] = static_cast<double>(samples) / static_cast<double>(state.iterations());
+}
+
+/// The PPO update alone on a synthetic batch, reported per 1,000 samples.
+void update(benchmark::State& state) {
+  const RunSettings s = r2t12("appo", static_cast<int>(state.range(0)));
+  configure_threads(s.learn.torch_threads);
+  auto method = make_method(s.learn, 12);
+  const int obs = 77;
+  PpoLearner learner(s.learn, *method, obs, obs);
+  const long n = 16384;
+  torch::manual_seed(0);
+  SampleBatch b;
+  b.observations = torch::randn({n, obs});
+  b.raw_actions = torch::randn({n, 3});
+  b.log_probs = torch::full({n}, -3.0f);
+  b.modules = torch::arange(n, torch::kLong).remainder(12);
+  b.noise = torch::zeros({n});
+  for (int k = 0; k < 3; ++k) {
+    b.critic_inputs.push_back(b.observations);
+    b.returns.push_back(torch::randn({n}));
+    b.old_values.push_back(torch::zeros({n}));
+    b.advantages.push_back(torch::randn({n}));
+  }
+  Rng rng(1);
+  const auto start = std::chrono::steady_clock::now();
+  for (auto _ : state) learner.update(b, rng);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  state.counters["ms_per_1k_samples"] = 1e3 * seconds / (static_cast<double>(state.iterations()) * n / 1000.0);
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(train_iteration, appo, std::string("appo"))->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Iterations(3)->UseRealTime();
+BENCHMARK_CAPTURE(train_iteration, ippo1, std::string("ippo1"))->Arg(1)->Unit(benchmark::kSecond)->Iterations(3)->UseRealTime();
+BENCHMARK(update)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
+
+BENCHMARK_MAIN();
