@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(ffr VERSION 0.1.0 DESCRIPTION "Self-reconfiguration of freeform modular robots" LANGUAGES CXX)
+project(ffr VERSION 0.1.0 DESCRIPTION "Self-reconfiguration of freeform modular robots" LANGUAGES C CXX)
 
 option(FFR_WERROR "Treat compiler warnings in project code as errors" OFF)
 option(FFR_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
@@ -28,6 +28,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(GIF REQUIRED)
 find_package(Threads REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
@@ -35,6 +36,7 @@ include(cmake/ProjectOptions.cmake)
 include(cmake/Version.cmake)
 
 add_subdirectory(src/env)
+add_subdirectory(src/plan)
 add_subdirectory(src/render)
 add_subdirectory(src/learn)
 add_subdirectory(src/analysis)

@@ -7,6 +7,16 @@
 #include "env/error.hpp"
 
 namespace ffr {
+
+void run_episode(Env& env, Controller& controller, std::uint64_t seed, std::span<float> actions) {
+  env.reset(seed);
+  controller.begin_episode(env, seed);
+  while (!env.done()) {
+    controller.act(env, actions);
+    env.step(actions);
+  }
+}
+
 namespace {
 
 /// Zero actions: modules stay where they are and hold their latches.

@@ -19,6 +19,10 @@ class Controller {
   virtual void act(const Env& env, std::span<float> actions) = 0;
 };
 
+/// Plays one episode: env.reset(seed), controller.begin_episode, then act and step until
+/// the episode ends. `actions` is the caller's N x 3 scratch buffer.
+void run_episode(Env& env, Controller& controller, std::uint64_t seed, std::span<float> actions);
+
 /// Scripted baseline: drive towards the goal with a speed profile that stops on it,
 /// latch (or switch) onto the target parent when touching it. Needs no learning.
 class GreedyController final : public Controller {

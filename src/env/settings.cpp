@@ -50,7 +50,13 @@ struct EnvSettingsFields {
   }
 };
 
-void require(bool condition, const std::string& key, const std::string& rule, double value) {
+}  // namespace
+
+void to_json(nlohmann::json& j, const EnvSettings& s) { j = settings_to_json(s, EnvSettingsFields{}); }
+
+void from_json(const nlohmann::json& j, EnvSettings& s) { settings_from_json(j, s, EnvSettingsFields{}); }
+
+void require_setting(bool condition, const std::string& key, const std::string& rule, double value) {
   if (!condition) {
     std::ostringstream shown;
     shown << value;
@@ -58,47 +64,41 @@ void require(bool condition, const std::string& key, const std::string& rule, do
   }
 }
 
-}  // namespace
-
-void to_json(nlohmann::json& j, const EnvSettings& s) { j = settings_to_json(s, EnvSettingsFields{}); }
-
-void from_json(const nlohmann::json& j, EnvSettings& s) { settings_from_json(j, s, EnvSettingsFields{}); }
-
 void validate(const EnvSettings& s) {
   const auto& w = s.world;
-  require(w.radius > 0, "world.radius", "must be > 0", w.radius);
-  require(w.mass > 0, "world.mass", "must be > 0", w.mass);
-  require(w.linear_damping >= 0, "world.linear_damping", "must be >= 0", w.linear_damping);
-  require(w.f_max > 0, "world.f_max", "must be > 0", w.f_max);
-  require(w.v_max > 0, "world.v_max", "must be > 0", w.v_max);
-  require(w.dt > 0 && w.dt <= 1, "world.dt", "must be in (0, 1]", w.dt);
-  require(w.substeps >= 1 && w.substeps <= 64, "world.substeps", "must be in [1, 64]", w.substeps);
-  require(w.velocity_iterations >= 1 && w.velocity_iterations <= 100, "world.velocity_iterations",
+  require_setting(w.radius > 0, "world.radius", "must be > 0", w.radius);
+  require_setting(w.mass > 0, "world.mass", "must be > 0", w.mass);
+  require_setting(w.linear_damping >= 0, "world.linear_damping", "must be >= 0", w.linear_damping);
+  require_setting(w.f_max > 0, "world.f_max", "must be > 0", w.f_max);
+  require_setting(w.v_max > 0, "world.v_max", "must be > 0", w.v_max);
+  require_setting(w.dt > 0 && w.dt <= 1, "world.dt", "must be in (0, 1]", w.dt);
+  require_setting(w.substeps >= 1 && w.substeps <= 64, "world.substeps", "must be in [1, 64]", w.substeps);
+  require_setting(w.velocity_iterations >= 1 && w.velocity_iterations <= 100, "world.velocity_iterations",
           "must be in [1, 100]", w.velocity_iterations);
-  require(w.position_iterations >= 0 && w.position_iterations <= 100, "world.position_iterations",
+  require_setting(w.position_iterations >= 0 && w.position_iterations <= 100, "world.position_iterations",
           "must be in [0, 100]", w.position_iterations);
-  require(w.c_tol > 0 && w.c_tol < w.radius, "world.c_tol", "must be in (0, radius)", w.c_tol);
-  require(w.module_friction >= 0, "world.module_friction", "must be >= 0", w.module_friction);
+  require_setting(w.c_tol > 0 && w.c_tol < w.radius, "world.c_tol", "must be in (0, radius)", w.c_tol);
+  require_setting(w.module_friction >= 0, "world.module_friction", "must be >= 0", w.module_friction);
   const auto& f = s.faults;
-  require(f.latch_break_force >= 0, "faults.latch_break_force", "must be >= 0 (0 = off)", f.latch_break_force);
-  require(f.dead_motor_module >= -1 && f.dead_motor_module < s.task.modules, "faults.dead_motor_module",
+  require_setting(f.latch_break_force >= 0, "faults.latch_break_force", "must be >= 0 (0 = off)", f.latch_break_force);
+  require_setting(f.dead_motor_module >= -1 && f.dead_motor_module < s.task.modules, "faults.dead_motor_module",
           "must be -1 (none) or a module index below task.modules", f.dead_motor_module);
-  require(f.dead_motor_step >= 0, "faults.dead_motor_step", "must be >= 0", f.dead_motor_step);
-  require(f.sensor_noise >= 0, "faults.sensor_noise", "must be >= 0", f.sensor_noise);
-  require(f.message_loss >= 0 && f.message_loss < 1, "faults.message_loss", "must be in [0, 1)", f.message_loss);
-  require(s.task.modules >= 1 && s.task.modules <= 64, "task.modules", "must be in [1, 64]", s.task.modules);
-  require(s.task.jitter >= 0 && s.task.jitter < 0.25, "task.jitter", "must be in [0, 0.25)", s.task.jitter);
-  require(s.observation.sensing_radius > 0, "observation.sensing_radius", "must be > 0", s.observation.sensing_radius);
-  require(s.observation.neighbours >= 0 && s.observation.neighbours <= 63, "observation.neighbours",
+  require_setting(f.dead_motor_step >= 0, "faults.dead_motor_step", "must be >= 0", f.dead_motor_step);
+  require_setting(f.sensor_noise >= 0, "faults.sensor_noise", "must be >= 0", f.sensor_noise);
+  require_setting(f.message_loss >= 0 && f.message_loss < 1, "faults.message_loss", "must be in [0, 1)", f.message_loss);
+  require_setting(s.task.modules >= 1 && s.task.modules <= 64, "task.modules", "must be in [1, 64]", s.task.modules);
+  require_setting(s.task.jitter >= 0 && s.task.jitter < 0.25, "task.jitter", "must be in [0, 0.25)", s.task.jitter);
+  require_setting(s.observation.sensing_radius > 0, "observation.sensing_radius", "must be > 0", s.observation.sensing_radius);
+  require_setting(s.observation.neighbours >= 0 && s.observation.neighbours <= 63, "observation.neighbours",
           "must be in [0, 63]", s.observation.neighbours);
   for (const auto& [key, value] : {std::pair{"reward.c_p", s.reward.c_p}, std::pair{"reward.c_q", s.reward.c_q},
                                    std::pair{"reward.c_t", s.reward.c_t}}) {
-    require(std::isfinite(value), key, "must be finite", value);
+    require_setting(std::isfinite(value), key, "must be finite", value);
   }
-  require(s.conflicts.collision_speed > 0, "conflicts.collision_speed", "must be > 0", s.conflicts.collision_speed);
-  require(s.episode.t_max >= 1, "episode.t_max", "must be >= 1", s.episode.t_max);
-  require(s.episode.fixed_steps >= 1, "episode.fixed_steps", "must be >= 1", s.episode.fixed_steps);
-  require(s.episode.tau > 0, "episode.tau", "must be > 0", s.episode.tau);
+  require_setting(s.conflicts.collision_speed > 0, "conflicts.collision_speed", "must be > 0", s.conflicts.collision_speed);
+  require_setting(s.episode.t_max >= 1, "episode.t_max", "must be >= 1", s.episode.t_max);
+  require_setting(s.episode.fixed_steps >= 1, "episode.fixed_steps", "must be >= 1", s.episode.fixed_steps);
+  require_setting(s.episode.tau > 0, "episode.tau", "must be > 0", s.episode.tau);
   const std::string& t = s.episode.termination;
   if (t != "distributed" && t != "global" && t != "fixed") {
     throw Error("setting 'episode.termination' = '" + t + "' is unknown: use distributed, global or fixed");

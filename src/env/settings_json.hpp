@@ -11,6 +11,9 @@ namespace ffr {
 /// visit(section, key, field) for every field; this one list drives writing, reading and
 /// the unknown-key check, so a new setting is added in one place.
 
+/// Throws Error "setting 'KEY' = VALUE is out of range: RULE" unless `condition` holds.
+void require_setting(bool condition, const std::string& key, const std::string& rule, double value);
+
 template <class T>
 void read_setting(const nlohmann::json& value, const std::string& key, T& field) {
   bool ok;
