@@ -1,12 +1,15 @@
 # One GoogleTest executable per tests/test_*.cpp; ctest runs each test case separately.
-# Only test_learn_* link libtorch, so the rest build and start fast.
+# Only test_learn_*, test_dataset* and test_compare* link libtorch, so the rest build and start fast.
 include(GoogleTest)
 file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${test_sources})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  if(name MATCHES "^test_learn")
+  if(name MATCHES "^test_(learn|dataset|compare)")
     target_link_libraries(${name} PRIVATE ffr_analysis)
+  endif()
+  if(name MATCHES "^test_plan")
+    target_link_libraries(${name} PRIVATE ffr_plan)
   endif()
   target_link_libraries(${name} PRIVATE ffr_render ffr_env GTest::gtest_main GTest::gmock)
   target_compile_definitions(${name} PRIVATE
