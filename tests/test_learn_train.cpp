@@ -11,16 +11,14 @@
 #include "learn/policy.hpp"
 #include "learn/trainer.hpp"
 
+#include "scratch.hpp"
+
 namespace {
 
 using namespace ffr;
 namespace fs = std::filesystem;
 
-fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("ffr_learn_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(p);
-  return p;
-}
+fs::path scratch(const std::string& name) { return test::scratch_dir("learn", name); }
 
 RunSettings tiny(const std::string& algo) {
   RunSettings s;

@@ -2,8 +2,6 @@
 // observed by the module; critics V, V^MF, V^G; policy advantage A^AS = A + alpha_i A^MF
 // (7); the meta step trains beta to ascend the global objective (8)-(9). Fixed-alpha mode
 // freezes alpha for everyone and has no meta step.
-#include <cmath>
-
 #include "learn/methods.hpp"
 
 namespace ffr {
@@ -11,9 +9,11 @@ namespace {
 
 class Appo final : public Method {
  public:
+  // A frozen alpha is stored as it is rather than through tanh, so that the Schelling
+  // diagram's pure cooperators and defectors (alpha = +1, -1) are representable.
   Appo(int modules, std::optional<double> fixed)
-      : beta_(torch::full({modules}, fixed ? std::atanh(*fixed) : 0.0, torch::requires_grad(!fixed))),
-        fixed_(fixed.has_value()) {}
+      : beta_(torch::zeros({modules}, torch::requires_grad(!fixed))),
+        fixed_alpha_(fixed ? torch::full({modules}, *fixed) : torch::Tensor()) {}
 
   std::vector<CriticSpec> critics() const override {
     return {{"V", RewardSignal::own}, {"V_MF", RewardSignal::mean_field}, {"V_G", RewardSignal::global, true}};
@@ -30,7 +30,7 @@ class Appo final : public Method {
   }
 
   std::vector<torch::Tensor> coordination_parameters() override {
-    return fixed_ ? std::vector<torch::Tensor>{} : std::vector<torch::Tensor>{beta_};
+    return fixed_alpha_.defined() ? std::vector<torch::Tensor>{} : std::vector<torch::Tensor>{beta_};
   }
   int global_critic() const override { return 2; }
 
@@ -41,10 +41,12 @@ class Appo final : public Method {
   }
 
  private:
-  torch::Tensor alpha() const { return torch::tanh(beta_).clamp(-1 + 1e-6, 1 - 1e-6); }
+  torch::Tensor alpha() const {
+    return fixed_alpha_.defined() ? fixed_alpha_ : torch::tanh(beta_).clamp(-1 + 1e-6, 1 - 1e-6);
+  }
 
   torch::Tensor beta_;
-  bool fixed_;
+  torch::Tensor fixed_alpha_;
 };
 
 }  // namespace

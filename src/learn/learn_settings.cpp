@@ -1,6 +1,6 @@
 #include "learn/learn_settings.hpp"
 
-#include <sstream>
+#include <algorithm>
 
 #include "env/error.hpp"
 #include "env/file_io.hpp"
@@ -38,6 +38,9 @@ struct LearnSettingsFields {
     visit("learn", "minibatch", l.minibatch);
     visit("learn", "meta_lr", l.meta_lr);
     visit("learn", "meta_epochs", l.meta_epochs);
+    visit("learn", "warm_start", l.warm_start);
+    visit("learn", "warm_start_epochs", l.warm_start_epochs);
+    visit("learn", "warm_start_lr", l.warm_start_lr);
     visit("learn", "meta_estimator", l.meta_estimator);
     visit("learn", "lcf_std_init", l.lcf_std_init);
     visit("learn", "checkpoint_every", l.checkpoint_every);
@@ -45,10 +48,7 @@ struct LearnSettingsFields {
 };
 
 void require(bool ok, const std::string& key, const std::string& rule, double value) {
-  if (ok) return;
-  std::ostringstream shown;
-  shown << value;
-  throw Error("setting 'learn." + key + "' = " + shown.str() + " is out of range: " + rule);
+  require_setting(ok, "learn." + key, rule, value);
 }
 
 }  // namespace
@@ -61,7 +61,7 @@ void validate(const LearnSettings& s) {
   if (s.meta_estimator != "copo" && s.meta_estimator != "exact") {
     throw Error("setting 'learn.meta_estimator' = '" + s.meta_estimator + "' is unknown: use copo or exact");
   }
-  require(s.alpha > -1 && s.alpha < 1, "alpha", "must be in (-1, 1)", s.alpha);
+  require(s.alpha >= -1 && s.alpha <= 1, "alpha", "must be in [-1, 1]", s.alpha);
   require(s.steps >= 1, "steps", "must be >= 1", static_cast<double>(s.steps));
   require(s.worlds >= 1 && s.worlds <= 4096, "worlds", "must be in [1, 4096]", s.worlds);
   require(s.horizon >= 1, "horizon", "must be >= 1", s.horizon);
@@ -85,6 +85,8 @@ void validate(const LearnSettings& s) {
   require(s.meta_epochs >= 0, "meta_epochs", "must be >= 0", s.meta_epochs);
   require(s.lcf_std_init > 0, "lcf_std_init", "must be > 0", s.lcf_std_init);
   require(s.checkpoint_every >= 1, "checkpoint_every", "must be >= 1", s.checkpoint_every);
+  require(s.warm_start_epochs >= 1, "warm_start_epochs", "must be >= 1", s.warm_start_epochs);
+  require(s.warm_start_lr > 0, "warm_start_lr", "must be > 0", s.warm_start_lr);
 }
 
 nlohmann::json run_settings_to_json(const RunSettings& s) {

@@ -12,7 +12,7 @@ namespace ffr {
 /// provenance of each (CoPO, MAPPO practice) and what was measured here.
 struct LearnSettings {
   std::string algo = "appo";  ///< appo | ippo1 | ippo2 | mfppo | copo | fixed-alpha
-  double alpha = 0.0;         ///< the frozen alpha of fixed-alpha
+  double alpha = 0.0;         ///< the frozen alpha of fixed-alpha, in [-1, 1]
   std::int64_t steps = 2'000'000;  ///< budget in agent-steps
   int worlds = 16;            ///< environments stepped together
   int horizon = 64;           ///< control steps per world per iteration
@@ -37,10 +37,14 @@ struct LearnSettings {
   int epochs = 4;
   int minibatch = 2048;       ///< agent-steps per minibatch
   double meta_lr = 1e-4;
-  int meta_epochs = 1;
+  int meta_epochs = 5;
   std::string meta_estimator = "copo";  ///< copo (factorised) | exact (per-sample)
   double lcf_std_init = 0.1;  ///< CoPO's initial LCF standard deviation
   int checkpoint_every = 10;  ///< iterations
+  /// Demonstrations (HDF5, docs/datasets.md) to clone before the first iteration; "" for none.
+  std::string warm_start;
+  int warm_start_epochs = 20;
+  double warm_start_lr = 1e-3;
 };
 
 /// Everything a training run is configured by: the environment and the learner.

@@ -108,6 +108,17 @@ bool Trainer::run(const std::atomic<bool>& stop, bool show_progress) {
   return agent_steps_ >= budget;
 }
 
+CloningStats Trainer::warm_start(const Demonstrations& demos) {
+  const long size = demos.observations.dim() == 2 ? demos.observations.size(1) : -1;
+  if (size != env_->observation_size()) {
+    throw Error("the demonstrations' observation size is " + std::to_string(size) + " but task " + task_->name +
+                " observes " + std::to_string(env_->observation_size()) + " values per module");
+  }
+  if (iteration_ > 0) throw Error("a warm start comes before the first iteration");
+  return clone_behaviour(learner_->actor(), demos, settings_.learn.warm_start_epochs, settings_.learn.minibatch,
+                         settings_.learn.warm_start_lr, rng_);
+}
+
 nlohmann::json Trainer::iterate() {
   const auto start = std::chrono::steady_clock::now();
   Buffers& buf = *buffers_;

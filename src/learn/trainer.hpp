@@ -8,6 +8,7 @@
 
 #include "env/batch_env.hpp"
 #include "env/task.hpp"
+#include "learn/behaviour_cloning.hpp"
 #include "learn/learn_settings.hpp"
 #include "learn/method.hpp"
 #include "learn/ppo.hpp"
@@ -29,6 +30,10 @@ class Trainer {
   /// Trains until the step budget is spent or `stop` turns true; checkpoints every
   /// learn.checkpoint_every iterations, at the end and on stop. Returns true if finished.
   bool run(const std::atomic<bool>& stop, bool show_progress);
+
+  /// Behaviour cloning of the actor before the first iteration (learn.warm_start); throws
+  /// Error when the demonstrations' observation size is not the task's.
+  CloningStats warm_start(const Demonstrations& demos);
 
   /// One iteration: collect, GAE, update. Returns its metrics row.
   nlohmann::json iterate();

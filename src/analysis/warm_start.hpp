@@ -1,0 +1,16 @@
+#pragma once
+#include <string>
+
+#include "analysis/dataset.hpp"
+#include "learn/trainer.hpp"
+
+namespace ffr {
+
+/// The decisions of a dataset's episodes: every module-step at which the module still
+/// acted (not yet terminated), with its observation and the action it was given.
+Demonstrations demonstrations_of(const Dataset& dataset);
+
+/// Reads the HDF5 demonstrations at `path` and clones them into the trainer's actor.
+CloningStats warm_start_from_file(Trainer& trainer, const std::string& path);
+
+}  // namespace ffr
