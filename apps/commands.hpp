@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "env/settings.hpp"
+#include "plan/plan_settings.hpp"
 
 namespace ffr::cli {
 
@@ -17,6 +18,11 @@ void add_rollout(CLI::App& app, Run& run);
 void add_render(CLI::App& app, Run& run);
 void add_train(CLI::App& app, Run& run);
 void add_eval(CLI::App& app, Run& run);
+void add_plan(CLI::App& app, Run& run);
+void add_dataset(CLI::App& app, Run& run);
+void add_compare(CLI::App& app, Run& run);
+void add_sweep_alpha(CLI::App& app, Run& run);
+void add_analyze(CLI::App& app, Run& run);
 
 /// The settings options every simulating command shares: --config, --set, --task,
 /// --modules, --termination. Call resolve() after parsing.
@@ -32,6 +38,26 @@ struct SettingsOptions {
   std::vector<std::string> all_overrides() const;
   /// The file's settings, then --set overrides, then the dedicated flags; validated.
   EnvSettings resolve() const;
+  /// resolve() once per task of a comma-separated --task list (commands over several tasks).
+  std::vector<EnvSettings> resolve_each_task() const;
 };
+
+/// The planner options of plan, dataset and compare: --planner, --optimizer, --param
+/// key=value (an OMPL parameter of the planner), --plan-config FILE and --plan-set
+/// section.key=value (any PlanSettings field, docs/planning.md). Call resolve() after parsing.
+struct PlanOptions {
+  std::string planner;
+  std::string optimizer;
+  std::vector<std::string> params;
+  std::string config;
+  std::vector<std::string> overrides;
+
+  void add_to(CLI::App& command);
+  /// Defaults, then the file, then --plan-set, then the dedicated flags; validated.
+  PlanSettings resolve() const;
+};
+
+/// Splits a comma-separated list ("r2t,r2a"); throws Error naming `flag` on an empty item.
+std::vector<std::string> split_list(const std::string& list, const std::string& flag);
 
 }  // namespace ffr::cli

@@ -17,6 +17,9 @@ int main(int argc, char** argv) {
   ffr::cli::add_render(app, run);
   ffr::cli::add_train(app, run);
   ffr::cli::add_eval(app, run);
+  ffr::cli::add_plan(app, run);
+  ffr::cli::add_dataset(app, run);
+  ffr::cli::add_compare(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -36,4 +36,15 @@ std::vector<std::string> SettingsOptions::all_overrides() const {
 
 EnvSettings SettingsOptions::resolve() const { return load_env_settings(config, all_overrides()); }
 
+std::vector<EnvSettings> SettingsOptions::resolve_each_task() const {
+  if (task.empty()) return {resolve()};
+  std::vector<EnvSettings> each;
+  SettingsOptions one = *this;
+  for (const std::string& name : split_list(task, "--task")) {
+    one.task = name;
+    each.push_back(one.resolve());
+  }
+  return each;
+}
+
 }  // namespace ffr::cli

@@ -158,4 +158,34 @@ TEST_F(Cli, RenderEpisodeWritesStripAndGif) {
                "junk.json");
 }
 
+
+TEST_F(Cli, PlannerCommandsRejectBadSettings) {
+  expect_error(ffr("plan --planner astar"), "planner");
+  expect_error(ffr("plan --param no_such_key=1"), "no_such_key");
+  expect_error(ffr("plan --param range"), "--param 'range'");
+  expect_error(ffr("plan --plan-set schedule.warp=2"), "schedule.warp");
+  expect_error(ffr("plan --optimizer ipopt"), "ipopt");
+  expect_error(ffr("plan --render"), "--render needs --out");
+  expect_error(ffr("dataset --task r2t,,r2a --out " + (dir_ / "d.h5").string()), "empty item");
+  expect_error(ffr("compare --task r2t --methods appo --policies " + dir_.string()), "appo-r2t-s1");
+  expect_error(ffr("train --task r2t --warm-start " + write("not.h5", "plain text") + " --out " +
+                   (dir_ / "run").string()),
+               "not.h5");
+}
+
+TEST_F(Cli, PlanWritesPlansMetricsAndEpisodes) {
+  const fs::path out = dir_ / "plan";
+  const Outcome o = ffr("plan --task r2t --seed 2 --out " + out.string());
+  ASSERT_EQ(o.status, 0) << o.output;
+  EXPECT_THAT(o.output, HasSubstr("solved"));
+  for (const char* f : {"settings.json", "plans.json", "metrics.csv", "summary.json", "episodes/episode_000.json"}) {
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  }
+  std::ifstream in(out / "plans.json");
+  const nlohmann::json plans = nlohmann::json::parse(in);
+  ASSERT_EQ(plans.size(), 1u);
+  EXPECT_EQ(plans[0]["status"], "solved");
+  EXPECT_GT(plans[0]["makespan_scheduled"].get<double>(), 0.0);
+}
+
 }  // namespace

@@ -6,6 +6,7 @@
 #include "env/progress.hpp"
 #include "env/env.hpp"
 #include "env/file_io.hpp"
+#include "render/render.hpp"
 
 namespace ffr {
 namespace {
@@ -67,12 +68,7 @@ RolloutResult run_rollout(std::shared_ptr<const Task> task, const EnvSettings& s
     const std::uint64_t seed = episode_seed(options.seed, 0, static_cast<std::uint64_t>(e));
     EpisodeRecord record;
     env.record_into(options.record ? &record : nullptr);
-    env.reset(seed);
-    controller.begin_episode(env, seed);
-    while (!env.done()) {
-      controller.act(env, actions);
-      env.step(actions);
-    }
+    run_episode(env, controller, seed, actions);
     result.seeds.push_back(seed);
     result.metrics.push_back(env.metrics());
     if (options.record) result.records.push_back(std::move(record));
@@ -101,6 +97,14 @@ void write_rollout(const std::string& dir, const RolloutResult& result, const nl
     char name[64];
     std::snprintf(name, sizeof name, "/episodes/episode_%03zu.json", e);
     write_json_atomic(dir + name, episode_to_json(result.records[e]));
+  }
+}
+
+void render_rollout(const std::string& dir, const RolloutResult& result) {
+  for (std::size_t e = 0; e < result.records.size(); ++e) {
+    const std::string stem = dir + "/episode_" + std::to_string(e);
+    render_film_strip(result.records[e], {}, stem + ".png");
+    render_gif(result.records[e], stem + ".gif");
   }
 }
 

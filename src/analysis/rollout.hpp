@@ -47,4 +47,7 @@ RolloutResult run_rollout(std::shared_ptr<const Task> task, const EnvSettings& s
 /// episodes/episode_NNN.json.
 void write_rollout(const std::string& dir, const RolloutResult& result, const nlohmann::json& manifest);
 
+/// Draws every recorded episode as `dir`/episode_E.png (film strip) and .gif.
+void render_rollout(const std::string& dir, const RolloutResult& result);
+
 }  // namespace ffr
