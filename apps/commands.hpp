@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/experiment.hpp"
 #include "env/settings.hpp"
 #include "plan/plan_settings.hpp"
 
@@ -55,6 +56,22 @@ struct PlanOptions {
   void add_to(CLI::App& command);
   /// Defaults, then the file, then --plan-set, then the dedicated flags; validated.
   PlanSettings resolve() const;
+};
+
+/// What every analysis command (sweep-alpha, analyze ...) shares: --episodes and --eval-seed
+/// of the tests, the planner's reference line (--no-planner, --planner-episodes and the
+/// planner options) and --out. Call the accessors after parsing.
+struct AnalysisOptions {
+  TestEpisodes test;
+  bool no_planner = false;
+  int planner_episodes = 10;
+  PlanOptions plan;
+  std::string out;
+
+  void add_to(CLI::App& command);
+  PlannerReference planner() const;
+  /// --out, or runs/<analysis>-<task> when it is not given.
+  std::string out_or(const std::string& analysis, const std::string& task) const;
 };
 
 /// Splits a comma-separated list ("r2t,r2a"); throws Error naming `flag` on an empty item.

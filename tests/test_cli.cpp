@@ -188,4 +188,12 @@ TEST_F(Cli, PlanWritesPlansMetricsAndEpisodes) {
   EXPECT_GT(plans[0]["makespan_scheduled"].get<double>(), 0.0);
 }
 
+TEST_F(Cli, DatasetRecordsThePlannersEpisodes) {
+  const fs::path file = dir_ / "demos.h5";
+  const Outcome o = ffr("dataset --task r2t --episodes 1 --seed 3 --out " + file.string());
+  ASSERT_EQ(o.status, 0) << o.output;
+  EXPECT_THAT(o.output, HasSubstr("1 kept"));
+  EXPECT_GT(fs::file_size(file), 0u);
+}
+
 }  // namespace

@@ -1,0 +1,168 @@
+#include <cstdio>
+
+#include "analysis/generalize.hpp"
+#include "analysis/schelling.hpp"
+#include "analysis/termination_analysis.hpp"
+#include "commands.hpp"
+#include "learn/learn_settings.hpp"
+
+namespace ffr::cli {
+namespace {
+
+/// --policies, --method, --seeds, --train-missing and --steps of the analyses of a method's policies.
+struct PolicyOptions {
+  std::string policies = "runs/curves";
+  std::string method = "appo";
+  std::vector<std::uint64_t> seeds = {1};
+  bool train_missing = false;
+  std::int64_t steps = 0;
+
+  void add_to(CLI::App& command) {
+    command.add_option("--policies", policies, "Folder of trained runs named <method>-<task>-s<seed>")
+        ->capture_default_str();
+    command.add_option("--method", method, "The method whose policies are analysed")->capture_default_str();
+    command.add_option("--seeds", seeds, "Policy seeds (runs)")->delimiter(',')->capture_default_str();
+    command.add_flag("--train-missing", train_missing,
+                     "Train absent policies (and finish interrupted ones) with the settings given");
+    command.add_option("--steps", steps, "Budget in agent-steps of policies trained here (default learn.steps)")
+        ->check(CLI::PositiveNumber);
+  }
+
+  /// The environment and learner of --config, --set (learn.* included, as for ffr train),
+  /// the dedicated settings flags and --steps.
+  RunSettings run_settings(const SettingsOptions& settings) const {
+    std::vector<std::string> overrides = settings.all_overrides();
+    if (steps > 0) overrides.push_back("learn.steps=" + std::to_string(steps));
+    return load_run_settings(settings.config, overrides);
+  }
+  PolicySource source(const LearnSettings& learn) const { return {policies, method, seeds, train_missing, learn}; }
+};
+
+std::string invocation(const CLI::App& command) { return "ffr analyze " + command.get_name() + "\n" + command.config_to_str(); }
+
+void add_schelling(CLI::App& analyze, Run& run) {
+  auto* schelling = analyze.add_subcommand("schelling", "Schelling diagram: a module's payoff as cooperator and defector");
+  static SettingsOptions options;
+  static AnalysisOptions ao;
+  static SchellingOptions so;
+  static std::int64_t steps = 0;
+  ao.test.episodes = 50;
+  options.add_to(*schelling);
+  ao.add_to(*schelling);
+  schelling->add_option("--from", so.from, "Folder with fixed-alpha1-<task>-s<seed> and fixed-alpha-1-<task>-s<seed> runs")
+      ->check(CLI::ExistingDirectory);
+  schelling->add_option("--seed", so.seed, "Run seed of the two policies")->capture_default_str();
+  schelling->add_option("--steps", steps, "Budget of each policy in agent-steps (default learn.steps)")
+      ->check(CLI::PositiveNumber);
+  schelling->callback([&run, schelling] {
+    run = [schelling] {
+      SchellingOptions o = so;
+      std::vector<std::string> overrides = options.all_overrides();
+      if (steps > 0) overrides.push_back("learn.steps=" + std::to_string(steps));
+      o.base = load_run_settings(options.config, overrides);
+      o.test = ao.test;
+      o.planner = ao.planner();
+      o.out = ao.out_or("schelling", o.base.env.task.name);
+      o.invocation = invocation(*schelling);
+      const SchellingResult result = run_schelling(o, stop_on_signal(), true);
+      if (result.complete) std::printf("%s", schelling_csv(result.rows).c_str());
+      report_outcome(result, o.out, "schelling");
+    };
+  });
+}
+
+void add_generalize(CLI::App& analyze, Run& run) {
+  auto* generalize = analyze.add_subcommand("generalize", "A method's policies trained on one task, tested on others");
+  static SettingsOptions options;
+  static AnalysisOptions ao;
+  static PolicyOptions po;
+  static std::string train, tests;
+  options.add_to(*generalize);
+  generalize->remove_option(generalize->get_option("--task"));
+  ao.add_to(*generalize);
+  po.add_to(*generalize);
+  generalize->add_option("--train", train, "The task the policies were trained on, e.g. r2t")->required();
+  generalize->add_option("--test", tests, "Comma-separated test tasks with the same number of modules, e.g. r2a,r2phi")
+      ->required();
+  generalize->callback([&run, generalize] {
+    run = [generalize] {
+      GeneralizeOptions o;
+      SettingsOptions each = options;
+      each.task = train;
+      const RunSettings trained = po.run_settings(each);
+      o.train = trained.env;
+      o.policy = po.source(trained.learn);
+      for (const std::string& name : split_list(tests, "--test")) {
+        each.task = name;
+        o.tests.push_back(po.run_settings(each).env);
+      }
+      o.test = ao.test;
+      o.planner = ao.planner();
+      o.out = ao.out_or("generalize", o.train.task.name);
+      o.invocation = invocation(*generalize);
+      const GeneralizeResult result = run_generalize(o, stop_on_signal(), true);
+      if (result.complete) std::printf("%s", generalize_csv(o.train.task.name, result.rows).c_str());
+      report_outcome(result, o.out, "generalize");
+    };
+  });
+}
+
+void add_termination(CLI::App& analyze, Run& run) {
+  auto* termination = analyze.add_subcommand("termination", "MC against a fixed termination step, and the distributed criterion");
+  static SettingsOptions options;
+  static AnalysisOptions ao;
+  static PolicyOptions po;
+  static TerminationOptions to;
+  options.add_to(*termination);
+  ao.add_to(*termination);
+  po.add_to(*termination);
+  termination->add_option("--steps-list", to.fixed_steps, "Comma-separated fixed episode lengths in control steps")
+      ->delimiter(',')
+      ->capture_default_str();
+  termination->callback([&run, termination] {
+    run = [termination] {
+      TerminationOptions o = to;
+      const RunSettings settings = po.run_settings(options);
+      o.env = settings.env;
+      o.policy = po.source(settings.learn);
+      o.test = ao.test;
+      o.planner = ao.planner();
+      o.out = ao.out_or("termination", o.env.task.name);
+      o.invocation = invocation(*termination);
+      const TerminationResult result = run_termination(o, stop_on_signal(), true);
+      if (result.complete) std::printf("%s", termination_csv(result.rows).c_str());
+      report_outcome(result, o.out, "termination");
+    };
+  });
+}
+
+}  // namespace
+
+void AnalysisOptions::add_to(CLI::App& command) {
+  command.add_option("--episodes", test.episodes, "Test episodes per policy (deterministic actions)")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  command.add_option("--eval-seed", test.seed, "Seed of the test episodes")->capture_default_str();
+  command.add_flag("--no-planner", no_planner, "Leave out the planner's reference");
+  command.add_option("--planner-episodes", planner_episodes, "Planned episodes for the reference")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  plan.add_to(command);
+  command.add_option("--out", out, "Output folder (default runs/<analysis>-<task>)");
+}
+
+PlannerReference AnalysisOptions::planner() const { return {!no_planner, planner_episodes, plan.resolve()}; }
+
+std::string AnalysisOptions::out_or(const std::string& analysis, const std::string& task) const {
+  return out.empty() ? "runs/" + analysis + "-" + task : out;
+}
+
+void add_analyze(CLI::App& app, Run& run) {
+  auto* analyze = app.add_subcommand("analyze", "Analyses of trained policies: schelling, generalize, termination");
+  analyze->require_subcommand(1);
+  add_schelling(*analyze, run);
+  add_generalize(*analyze, run);
+  add_termination(*analyze, run);
+}
+
+}  // namespace ffr::cli

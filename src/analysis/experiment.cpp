@@ -1,0 +1,301 @@
+#include "analysis/experiment.hpp"
+
+#include <cctype>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "analysis/compare.hpp"
+#include "analysis/planning_controller.hpp"
+#include "plan/execution.hpp"
+#include "env/error.hpp"
+#include "env/file_io.hpp"
+#include "env/observation.hpp"
+#include "env/run_info.hpp"
+#include "learn/checkpoint.hpp"
+#include "learn/policy.hpp"
+#include "learn/trainer.hpp"
+
+namespace ffr {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::atomic<bool> signalled{false};
+extern "C" void on_signal(int) { signalled.store(true); }
+
+std::string checkpoint_file(const std::string& dir) { return (fs::path(dir) / "checkpoint.pt").string(); }
+
+CheckpointInfo read_info(const std::string& dir) {
+  torch::serialize::InputArchive archive;
+  return read_checkpoint(checkpoint_file(dir), archive);
+}
+
+nlohmann::json metrics_to_json(const std::vector<EpisodeMetrics>& episodes) {
+  nlohmann::json all = nlohmann::json::array();
+  for (const EpisodeMetrics& m : episodes) all.push_back(m);
+  return all;
+}
+
+std::vector<EpisodeMetrics> metrics_from_json(const nlohmann::json& all) {
+  std::vector<EpisodeMetrics> episodes;
+  for (const nlohmann::json& j : all) {
+    episodes.push_back({j.at("congruence").get<double>(), j.at("geometric").get<double>(),
+                        j.at("topological").get<double>(), j.at("average_time").get<double>(),
+                        j.at("conflict_rate").get<double>(), j.at("completed").get<int>(), j.at("conflicts").get<int>(),
+                        j.at("steps").get<int>(), j.at("terminated").get<bool>()});
+  }
+  return episodes;
+}
+
+std::string joined(const std::vector<std::string>& items) {
+  std::string all;
+  for (const std::string& item : items) all += (all.empty() ? "" : ", ") + item;
+  return all;
+}
+
+/// `name` with every character that is awkward in a file name replaced by '_'.
+std::string file_stem(const std::string& name) {
+  std::string stem = name;
+  for (char& c : stem) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '.' && c != '_') c = '_';
+  }
+  return stem;
+}
+
+}  // namespace
+
+Experiment::Experiment(std::string out, std::string invocation, const std::atomic<bool>& stop, bool show_progress)
+    : out_(std::move(out)), invocation_(std::move(invocation)), stop_(stop), show_progress_(show_progress) {
+  ensure_writable_dir(out_);
+}
+
+bool Experiment::ensure_trained(const RunRequest& run) {
+  if (!fs::exists(checkpoint_file(run.dir))) {
+    return train(run.dir, run.seed, std::make_unique<Trainer>(run.settings, run.seed, run.dir), false);
+  }
+  const CheckpointInfo info = read_info(run.dir);
+  const nlohmann::json wanted = run_settings_to_json(run.settings);
+  if (info.seed != run.seed || info.settings != wanted) {
+    std::vector<std::string> differences;
+    if (info.seed != run.seed) differences.push_back("its seed is " + std::to_string(info.seed));
+    for (const nlohmann::json& change : nlohmann::json::diff(info.settings, wanted)) {
+      differences.push_back(change.at("path").get<std::string>());
+    }
+    throw Error("run folder '" + run.dir + "' holds a run with other settings (" + joined(differences) +
+                "); delete it or write the analysis into another folder");
+  }
+  if (info.agent_steps >= run.settings.learn.steps) {
+    ++counts_.reused;
+    record_run(run.dir, run.seed, "reused");
+    return true;
+  }
+  return train(run.dir, run.seed, Trainer::resume(run.dir), true);
+}
+
+std::vector<std::string> Experiment::method_policies(const PolicySource& source, const EnvSettings& env) {
+  RunSettings settings{env, source.learn};
+  settings.learn.algo = source.method;
+  validate(settings.learn);
+  std::vector<std::string> dirs, missing;
+  for (const std::uint64_t seed : source.seeds) {
+    dirs.push_back(policy_dir(source.policies, source.method, env.task.name, seed));
+    if (!fs::exists(checkpoint_file(dirs.back()))) missing.push_back(fs::path(dirs.back()).filename().string());
+  }
+  if (!missing.empty() && !source.train_missing) {
+    throw Error("no trained policy for " + joined(missing) + " in " + source.policies +
+                " (train them with ffr train, or pass --train-missing)");
+  }
+  for (std::size_t i = 0; i < dirs.size(); ++i) {
+    if (stopped()) return {};
+    const std::string& dir = dirs[i];
+    const std::uint64_t seed = source.seeds[i];
+    bool finished = true;
+    if (!fs::exists(checkpoint_file(dir))) {
+      finished = train(dir, seed, std::make_unique<Trainer>(settings, seed, dir), false);
+    } else if (const CheckpointInfo info = read_info(dir);
+               source.train_missing && info.agent_steps < run_settings_from_json(info.settings).learn.steps) {
+      finished = train(dir, seed, Trainer::resume(dir), true);
+    } else {
+      use_policy(dir);
+    }
+    if (!finished) return {};
+  }
+  return dirs;
+}
+
+void Experiment::use_policy(const std::string& dir) {
+  if (!fs::exists(checkpoint_file(dir))) throw Error("no trained policy in " + dir + " (no checkpoint.pt)");
+  ++counts_.reused;
+  record_run(dir, read_info(dir).seed, "used as it is");
+}
+
+nlohmann::json Experiment::cached(const std::string& file, const nlohmann::json& key,
+                                  const std::function<nlohmann::json()>& compute) {
+  if (fs::exists(file)) {
+    const nlohmann::json stored = read_json(file);
+    if (stored.contains("key") && stored.contains("result") && stored["key"] == key) {
+      ++counts_.evaluations_reused;
+      return stored["result"];
+    }
+  }
+  nlohmann::json result = compute();
+  write_json_atomic(file, {{"key", key}, {"result", result}, {"created", utc_timestamp()}});
+  ++counts_.evaluated;
+  return result;
+}
+
+std::vector<EpisodeMetrics> Experiment::evaluate_policy(const std::string& policy, const EnvSettings& env,
+                                                        const TestEpisodes& test, const std::string& file) {
+  const std::unique_ptr<PolicyController> controller = load_policy(policy, env);
+  auto task = std::make_shared<const Task>(make_task(env.task, env.world.radius));
+  const nlohmann::json key = {
+      {"policy", policy_key(*controller)},
+      {"env", env},
+      {"episodes", test.episodes},
+      {"seed", test.seed},
+      {"deterministic", true}};
+  return metrics_from_json(cached(file, key, [&] {
+    note("evaluating " + policy + " on " + task->name + " (" + std::to_string(test.episodes) + " episodes)");
+    const RolloutOptions options{.episodes = test.episodes, .seed = test.seed, .record = false};
+    return metrics_to_json(run_rollout(task, env, *controller, options, show_progress_).metrics);
+  }));
+}
+
+MetricsSummary Experiment::evaluate_policies(const std::vector<std::string>& policies, const EnvSettings& env,
+                                             const TestEpisodes& test, const std::string& label) {
+  std::vector<EpisodeMetrics> episodes;
+  for (const std::string& dir : policies) {
+    const std::string name = fs::path(dir).filename().string() + "-" + label;
+    const auto m = evaluate_policy(dir, env, test, (fs::path(out_) / "evaluations" / (file_stem(name) + ".json")).string());
+    episodes.insert(episodes.end(), m.begin(), m.end());
+  }
+  return summarize(episodes, static_cast<int>(policies.size()));
+}
+
+MetricsSummary Experiment::evaluate_planner(const PlannerReference& planner, const EnvSettings& env,
+                                            std::uint64_t seed) {
+  auto task = std::make_shared<const Task>(make_task(env.task, env.world.radius));
+  const nlohmann::json key = {{"planner", planner.settings}, {"env", env}, {"episodes", planner.episodes}, {"seed", seed}};
+  const std::string file = (fs::path(out_) / "evaluations" / ("planner-" + file_stem(task->name) + ".json")).string();
+  return summarize(metrics_from_json(cached(file, key, [&] {
+                     note("planning " + task->name + " (" + std::to_string(planner.episodes) + " episodes)");
+                     PlanningController controller(planner.settings);
+                     const RolloutOptions options{.episodes = planner.episodes, .seed = seed, .record = false};
+                     const EnvSettings planned = planner_episode_settings(env);
+                     return metrics_to_json(run_rollout(task, planned, controller, options, show_progress_).metrics);
+                   })),
+                   1);
+}
+
+PlotStatus Experiment::write_results(const std::string& name, const std::string& csv, const PlotSpec& plot,
+                                     nlohmann::json details) const {
+  const std::string stem = (fs::path(out_) / name).string();
+  write_file_atomic(stem + ".csv", csv);
+  const PlotStatus status = write_plot(plot, stem);
+  details["invocation"] = invocation_;
+  details["runs"] = runs_;
+  details["work"] = {{"trained", counts_.trained},
+                     {"resumed", counts_.resumed},
+                     {"reused", counts_.reused},
+                     {"evaluated", counts_.evaluated},
+                     {"evaluations_reused", counts_.evaluations_reused}};
+  details["results"] = {{"csv", name + ".csv"},
+                        {"plot", {name + ".png", name + ".svg"}},
+                        {"plot_script", name + ".gp"},
+                        {"plot_status", to_string(status)}};
+  details["versions"] = versions_json();
+  details["created"] = utc_timestamp();
+  write_json_atomic((fs::path(out_) / "manifest.json").string(), details);
+  return status;
+}
+
+void Experiment::note(const std::string& line) const {
+  if (show_progress_) std::fprintf(stderr, "%s\n", line.c_str());
+}
+
+bool Experiment::train(const std::string& dir, std::uint64_t seed, std::unique_ptr<Trainer> trainer, bool resumed) {
+  note((resumed ? "resuming " : "training ") + dir);
+  const bool finished = trainer->run(stop_, show_progress_);
+  ++(resumed ? counts_.resumed : counts_.trained);
+  record_run(dir, seed, std::string(resumed ? "resumed" : "trained") + (finished ? "" : ", interrupted"));
+  return finished;
+}
+
+void Experiment::record_run(const std::string& dir, std::uint64_t seed, const std::string& status) {
+  runs_.push_back({{"dir", dir}, {"seed", seed}, {"status", status}});
+}
+
+std::unique_ptr<PolicyController> load_policy(const std::string& dir, const EnvSettings& env) {
+  auto policy = std::make_unique<PolicyController>(dir, true, observation_size(env.observation));
+  const EnvSettings& trained = policy->settings().env;
+  const int trained_modules = make_task(trained.task, trained.world.radius).size();
+  const int modules = make_task(env.task, env.world.radius).size();
+  if (trained_modules != modules) {
+    throw Error("policy '" + dir + "' was trained on task " + trained.task.name + " with " +
+                std::to_string(trained_modules) + " modules but task " + env.task.name + " has " +
+                std::to_string(modules) + " (a policy runs only with the number of modules it was trained for)");
+  }
+  return policy;
+}
+
+nlohmann::json policy_key(const PolicyController& policy) {
+  const CheckpointInfo& info = policy.info();
+  return {{"seed", info.seed}, {"iteration", info.iteration}, {"agent_steps", info.agent_steps}, {"settings", info.settings}};
+}
+
+std::string fixed_alpha_method(double alpha) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", alpha == 0.0 ? 0.0 : alpha);  // never "-0"
+  return std::string("fixed-alpha") + text;
+}
+
+RunRequest fixed_alpha_run(const RunSettings& base, double alpha, const std::string& runs, std::uint64_t seed) {
+  RunRequest run{policy_dir(runs, fixed_alpha_method(alpha), base.env.task.name, seed), base, seed};
+  run.settings.learn.algo = "fixed-alpha";
+  run.settings.learn.alpha = alpha;
+  validate(run.settings.learn);
+  return run;
+}
+
+const std::atomic<bool>& stop_on_signal() {
+  static const bool installed = [] {
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    return true;
+  }();
+  (void)installed;
+  return signalled;
+}
+
+void report_outcome(const AnalysisOutcome& outcome, const std::string& out, const std::string& name) {
+  if (!outcome.complete) {
+    std::fprintf(stderr, "interrupted: finished runs and evaluations are kept in %s; rerun the same command to continue\n",
+                 out.c_str());
+    return;
+  }
+  const WorkCounts& w = outcome.work;
+  std::printf("runs: %d trained, %d resumed, %d reused · evaluations: %d computed, %d reused\n", w.trained, w.resumed,
+              w.reused, w.evaluated, w.evaluations_reused);
+  const std::string stem = (fs::path(out) / name).string();
+  if (outcome.plot == PlotStatus::gnuplot_failed) {
+    throw Error("gnuplot failed to draw " + stem + ".gp (its messages are above); " + stem +
+                ".csv and the manifest are written");
+  }
+  if (outcome.plot == PlotStatus::gnuplot_missing) {
+    std::fprintf(stderr, "ffr: warning: no figure: gnuplot is not on PATH (install gnuplot-nox, then run gnuplot %s.gp "
+                 "in %s)\n", name.c_str(), out.c_str());
+  }
+  std::printf("wrote %s.csv, %s.{gp%s}, %s\n", stem.c_str(), stem.c_str(),
+              outcome.plot == PlotStatus::written ? ",png,svg" : "",
+              (fs::path(out) / "manifest.json").string().c_str());
+}
+
+std::string csv_pair(const MeanSem& m) {
+  std::ostringstream out;
+  out << m.mean << ',' << m.sem;
+  return out.str();
+}
+
+}  // namespace ffr

@@ -1,0 +1,160 @@
+#pragma once
+// What the analyses (sweep-alpha, schelling, generalize, termination; docs/analysis.md)
+// share: training runs that are reused when finished and resumed when interrupted,
+// evaluations cached in files keyed by everything they depend on, and the output folder's
+// CSV, figure and manifest. A rerun after an interruption therefore redoes nothing finished.
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "analysis/plot.hpp"
+#include "analysis/rollout.hpp"
+#include "learn/learn_settings.hpp"
+#include "plan/plan_settings.hpp"
+
+namespace ffr {
+
+class PolicyController;
+class Trainer;
+
+/// A training run an analysis owns: trained into `dir` with exactly these settings and seed.
+struct RunRequest {
+  std::string dir;
+  RunSettings settings;
+  std::uint64_t seed = 1;
+};
+
+/// Trained policies in the compare convention (policy_dir: `<policies>/<method>-<task>-s<seed>`).
+struct PolicySource {
+  std::string policies = "runs/curves";
+  std::string method = "appo";
+  std::vector<std::uint64_t> seeds = {1};
+  bool train_missing = false;  ///< train absent policies (and finish interrupted ones)
+  LearnSettings learn;         ///< their learner settings; learn.algo is set to `method`
+};
+
+/// Test episodes of an evaluation: episode e uses episode_seed(seed, 0, e) (run_rollout).
+struct TestEpisodes {
+  int episodes = 20;
+  std::uint64_t seed = 1000;
+};
+
+/// The planner as an analysis' reference line.
+struct PlannerReference {
+  bool enabled = true;
+  int episodes = 10;
+  PlanSettings settings;
+};
+
+/// What an analysis did; a rerun of a finished analysis only reuses.
+struct WorkCounts {
+  int trained = 0;             ///< runs started from nothing
+  int resumed = 0;             ///< interrupted runs continued from their checkpoint
+  int reused = 0;              ///< finished runs and existing policies used as they are
+  int evaluated = 0;           ///< evaluations computed
+  int evaluations_reused = 0;  ///< evaluations read back from their files
+};
+
+/// What every analysis returns besides its numbers.
+struct AnalysisOutcome {
+  WorkCounts work;
+  PlotStatus plot = PlotStatus::written;
+  bool complete = false;  ///< false when stopped: finished work is kept, no results are written
+};
+
+/// The book-keeping of one analysis writing into one output folder.
+class Experiment {
+ public:
+  /// `invocation` (the command and its options) goes into the manifest; `stop` interrupts
+  /// training between iterations, and the analyses check it between units of work.
+  Experiment(std::string out, std::string invocation, const std::atomic<bool>& stop, bool show_progress);
+
+  /// Makes `run` spend its budget: a finished run is reused, an interrupted one resumed from
+  /// its checkpoint, a missing one trained. Throws Error when the folder holds a run with
+  /// other settings or another seed. Returns false when `stop` ended the training first.
+  bool ensure_trained(const RunRequest& run);
+
+  /// Records the policy in run folder `dir`, used as it is (not trained here), for the
+  /// manifest; throws Error when it has no checkpoint.
+  void use_policy(const std::string& dir);
+
+  /// The run folders of `source` for the task of `env`, one per seed. An existing policy is
+  /// used as it is (resumed first when unfinished and source.train_missing); a missing one
+  /// is trained with source.learn when source.train_missing, else Error lists every missing
+  /// one. Returns an empty list when `stop` ended a training.
+  std::vector<std::string> method_policies(const PolicySource& source, const EnvSettings& env);
+
+  /// `compute()`'s result, kept in `file` under `key`: read back instead of recomputed when
+  /// the file holds the same key (a key holds everything the result depends on).
+  nlohmann::json cached(const std::string& file, const nlohmann::json& key,
+                        const std::function<nlohmann::json()>& compute);
+
+  /// Deterministic test episodes of the policy in run folder `policy` on `env`, cached in
+  /// `file`. Throws Error when the policy was trained for another number of modules.
+  std::vector<EpisodeMetrics> evaluate_policy(const std::string& policy, const EnvSettings& env,
+                                              const TestEpisodes& test, const std::string& file);
+  /// evaluate_policy for every run folder of `policies`, pooled into one summary; folder D's
+  /// episodes are cached in <out>/evaluations/<D's name>-<label>.json.
+  MetricsSummary evaluate_policies(const std::vector<std::string>& policies, const EnvSettings& env,
+                                   const TestEpisodes& test, const std::string& label);
+  /// The planner's test episodes on `env` (its first `planner.episodes`), pooled; cached in
+  /// <out>/evaluations/planner-<task>.json.
+  MetricsSummary evaluate_planner(const PlannerReference& planner, const EnvSettings& env, std::uint64_t seed);
+
+  /// Writes `<out>/<name>.csv`, then the figure `<out>/<name>.{gp,png,svg}`, then
+  /// `<out>/manifest.json`: `details` plus the invocation, the runs used, the work counts,
+  /// the figure's status, versions and time. Returns the figure's status.
+  PlotStatus write_results(const std::string& name, const std::string& csv, const PlotSpec& plot,
+                           nlohmann::json details) const;
+
+  /// A line on stderr saying what the analysis is doing (when showing progress).
+  void note(const std::string& line) const;
+
+  bool stopped() const { return stop_.load(); }
+  bool show_progress() const { return show_progress_; }
+  const std::string& out() const { return out_; }
+  const WorkCounts& counts() const { return counts_; }
+
+ private:
+  bool train(const std::string& dir, std::uint64_t seed, std::unique_ptr<Trainer> trainer, bool resumed);
+  void record_run(const std::string& dir, std::uint64_t seed, const std::string& status);
+
+  std::string out_, invocation_;
+  const std::atomic<bool>& stop_;
+  bool show_progress_;
+  WorkCounts counts_;
+  nlohmann::json runs_ = nlohmann::json::array();
+};
+
+/// The policy in run folder `dir` for deterministic tests on `env`; throws Error when it
+/// does not fit: another observation size or another number of modules.
+std::unique_ptr<PolicyController> load_policy(const std::string& dir, const EnvSettings& env);
+
+/// What identifies a trained policy in a cache key: its run seed, iteration, agent-steps
+/// and training settings.
+nlohmann::json policy_key(const PolicyController& policy);
+
+/// `fixed-alpha<alpha>` with alpha at its shortest ("-1", "0.25"): the method part of a
+/// fixed-alpha run's folder name, so that the sweep's alpha = +1 and -1 runs serve the
+/// Schelling diagram too.
+std::string fixed_alpha_method(double alpha);
+/// The fixed-alpha run of `base` with this alpha and seed, in policy_dir(runs, ...).
+RunRequest fixed_alpha_run(const RunSettings& base, double alpha, const std::string& runs, std::uint64_t seed);
+
+/// A stop flag that SIGINT and SIGTERM set (the handlers are installed on the first call),
+/// so that an interrupted analysis checkpoints its training and can be rerun to continue.
+const std::atomic<bool>& stop_on_signal();
+
+/// Tells the user of a command where the results of analysis `name` are (or how to continue
+/// after an interruption) and warns when the figure was skipped for want of gnuplot; throws
+/// Error when gnuplot failed, after everything else was written.
+void report_outcome(const AnalysisOutcome& outcome, const std::string& out, const std::string& name);
+
+/// "mean,sem" of a MeanSem, as the analyses' CSV columns hold it.
+std::string csv_pair(const MeanSem& m);
+
+}  // namespace ffr

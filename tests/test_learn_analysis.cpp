@@ -1,0 +1,467 @@
+// The analyses (docs/analysis.md): complete CSVs and figures, reuse of finished runs,
+// exact continuation after an interruption, clear errors.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+
+#include "analysis/compare.hpp"
+#include "analysis/experiment.hpp"
+#include "analysis/generalize.hpp"
+#include "analysis/plot.hpp"
+#include "analysis/schelling.hpp"
+#include "analysis/sweep_alpha.hpp"
+#include "analysis/termination_analysis.hpp"
+#include "env/env.hpp"
+#include "env/error.hpp"
+#include "env/file_io.hpp"
+#include "env/observation.hpp"
+#include "learn/trainer.hpp"
+
+#include "scratch.hpp"
+
+namespace {
+
+using namespace ffr;
+namespace fs = std::filesystem;
+
+fs::path scratch(const std::string& name) { return test::scratch_dir("analysis", name); }
+
+/// Six modules, 40-step episodes, a small network and two iterations of two worlds.
+RunSettings tiny_run() {
+  RunSettings s;
+  s.env.task.name = "r2t";
+  s.env.task.modules = 6;
+  s.env.episode.t_max = 40;
+  s.learn.worlds = 2;
+  s.learn.env_threads = 1;
+  s.learn.hidden = 16;
+  s.learn.steps = 600;
+  return s;
+}
+
+bool gnuplot_on_path() {
+  const char* path = std::getenv("PATH");
+  std::istringstream dirs(path != nullptr ? path : "");
+  for (std::string dir; std::getline(dirs, dir, ':');) {
+    if (!dir.empty() && ::access((fs::path(dir) / "gnuplot").c_str(), X_OK) == 0) return true;
+  }
+  return false;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+/// Every row has as many fields as the header, and every field after the first `text`
+/// ones is a finite number.
+void expect_complete_csv(const std::string& csv, const std::string& header, std::size_t rows, int text = 0) {
+  const std::vector<std::string> lines = lines_of(csv);
+  ASSERT_EQ(lines.size(), rows + 1) << csv;
+  EXPECT_EQ(lines[0], header);
+  const auto columns = static_cast<std::size_t>(std::count(header.begin(), header.end(), ',') + 1);
+  for (std::size_t r = 1; r < lines.size(); ++r) {
+    std::istringstream fields(lines[r]);
+    std::size_t n = 0;
+    for (std::string field; std::getline(fields, field, ','); ++n) {
+      if (static_cast<int>(n) < text) continue;
+      char* end = nullptr;
+      const double value = std::strtod(field.c_str(), &end);
+      EXPECT_TRUE(end != field.c_str() && *end == '\0' && std::isfinite(value)) << "row " << r << ": " << lines[r];
+    }
+    EXPECT_EQ(n, columns) << lines[r];
+  }
+}
+
+void expect_plot(const fs::path& stem) {
+  EXPECT_TRUE(fs::exists(stem.string() + ".gp"));
+  if (!gnuplot_on_path()) GTEST_SKIP() << "gnuplot is not on PATH";
+  for (const char* ext : {".png", ".svg"}) {
+    const fs::path file = stem.string() + ext;
+    ASSERT_TRUE(fs::exists(file)) << file;
+    EXPECT_GT(fs::file_size(file), 1000u) << file;
+  }
+}
+
+const std::string kSweepHeader = "alpha,seeds,episodes,MC,MC_sem,AT,AT_sem,CR,CR_sem";
+
+SweepOptions tiny_sweep(const fs::path& out, std::vector<double> alphas) {
+  SweepOptions o;
+  o.base = tiny_run();
+  o.alphas = std::move(alphas);
+  o.seeds = {1};
+  o.test.episodes = 3;
+  o.planner.enabled = false;
+  o.out = out.string();
+  return o;
+}
+
+const std::atomic<bool> never{false};
+
+/// A tiny policy of `method` on r2t, trained for one iteration, in the compare convention
+/// under `policies`; returns its run folder.
+std::string tiny_policy(const fs::path& policies, const std::string& method) {
+  RunSettings s = tiny_run();
+  s.learn.algo = method;
+  const std::string run = policy_dir(policies.string(), method, "r2t", 1);
+  fs::create_directories(run);
+  Trainer t(s, 1, run);
+  t.iterate();
+  t.save_checkpoint();
+  return run;
+}
+
+TEST(SweepAlpha, WritesCsvAndPlotWithReferencesThenReusesEverything) {
+  const fs::path out = scratch("sweep");
+  SweepOptions o = tiny_sweep(out, {-1, 0.5});
+  o.seeds = {1, 2};
+  o.appo = tiny_policy(out / "learned", "appo");
+  o.planner.enabled = true;
+  o.planner.episodes = 1;
+  const SweepResult first = run_sweep_alpha(o, never, false);
+  ASSERT_TRUE(first.complete);
+  EXPECT_EQ(first.work.trained, 4);
+  EXPECT_EQ(first.work.evaluated, 6) << "four runs, the APPO reference and the planner";
+  ASSERT_TRUE(first.appo && first.planner);
+  EXPECT_EQ(first.planner->episodes, 1);
+  EXPECT_TRUE(std::isfinite(first.planner->congruence.mean));
+  const std::string csv = read_file((out / "sweep.csv").string());
+  expect_complete_csv(csv, kSweepHeader, 2);
+  EXPECT_TRUE(lines_of(csv)[1].starts_with("-1,2,6,")) << "alpha, seeds, episodes pooled over the seeds";
+  EXPECT_TRUE(lines_of(csv)[2].starts_with("0.5,2,6,"));
+  const nlohmann::json manifest = read_json((out / "manifest.json").string());
+  EXPECT_EQ(manifest["analysis"], "sweep-alpha");
+  EXPECT_EQ(manifest["runs"].size(), 5u) << "four runs and the APPO reference";
+  EXPECT_TRUE(manifest.contains("versions"));
+  EXPECT_EQ(manifest["planner"]["summary"]["episodes"], 1);
+  const std::string script = read_file((out / "sweep.gp").string());
+  for (const char* line : {"'APPO (learned α) MC'", "'planner rrtstar CR'", "'MC (mean ± SEM)'", "filledcurves"}) {
+    EXPECT_NE(script.find(line), std::string::npos) << line;
+  }
+
+  const fs::path checkpoint = out / "runs" / "fixed-alpha0.5-r2t-s2" / "checkpoint.pt";
+  ASSERT_TRUE(fs::exists(checkpoint));
+  const auto written = fs::last_write_time(checkpoint);
+  const SweepResult second = run_sweep_alpha(o, never, false);
+  EXPECT_EQ(second.work.reused, 5);
+  EXPECT_EQ(second.work.trained + second.work.resumed + second.work.evaluated, 0);
+  EXPECT_EQ(second.work.evaluations_reused, 6);
+  EXPECT_EQ(fs::last_write_time(checkpoint), written);
+  EXPECT_EQ(read_file((out / "sweep.csv").string()), csv);
+  expect_plot(out / "sweep");
+}
+
+TEST(SweepAlpha, InterruptedSweepContinuesToTheSameCsv) {
+  const fs::path whole = scratch("sweep_whole"), parts = scratch("sweep_parts");
+  ASSERT_TRUE(run_sweep_alpha(tiny_sweep(whole, {-1, 1}), never, false).complete);
+
+  // Stopped before anything: nothing is trained and no results are written.
+  const std::atomic<bool> stop{true};
+  EXPECT_FALSE(run_sweep_alpha(tiny_sweep(parts, {-1, 1}), stop, false).complete);
+  EXPECT_FALSE(fs::exists(parts / "sweep.csv"));
+  EXPECT_FALSE(fs::exists(parts / "runs"));
+
+  // The first run finished but lost its evaluation; the second was killed after one iteration.
+  ASSERT_TRUE(run_sweep_alpha(tiny_sweep(parts, {-1}), never, false).complete);
+  fs::remove(parts / "runs" / "fixed-alpha-1-r2t-s1" / "evaluation.json");
+  const RunRequest killed = fixed_alpha_run(tiny_run(), 1, (parts / "runs").string(), 1);
+  fs::create_directories(killed.dir);
+  Trainer partial(killed.settings, killed.seed, killed.dir);
+  partial.iterate();
+  partial.save_checkpoint();
+
+  const SweepResult resumed = run_sweep_alpha(tiny_sweep(parts, {-1, 1}), never, false);
+  ASSERT_TRUE(resumed.complete);
+  EXPECT_EQ(resumed.work.reused, 1);
+  EXPECT_EQ(resumed.work.resumed, 1);
+  EXPECT_EQ(resumed.work.evaluated, 2);
+  EXPECT_EQ(read_file((parts / "sweep.csv").string()), read_file((whole / "sweep.csv").string()));
+}
+
+TEST(SweepAlpha, BadGridsAreErrors) {
+  const fs::path out = scratch("sweep_bad");
+  EXPECT_THROW(run_sweep_alpha(tiny_sweep(out, {0.5, 1.5}), never, false), Error);
+  EXPECT_THROW(run_sweep_alpha(tiny_sweep(out, {0.5, 0.5}), never, false), Error);
+  EXPECT_THROW(run_sweep_alpha(tiny_sweep(out, {}), never, false), Error);
+}
+
+TEST(Experiment, RunFolderWithOtherSettingsIsAnError) {
+  const fs::path out = scratch("mismatch");
+  Experiment ex(out.string(), "test", never, false);
+  RunRequest run = fixed_alpha_run(tiny_run(), 0.5, (out / "runs").string(), 1);
+  run.settings.learn.steps = 1;
+  ASSERT_TRUE(ex.ensure_trained(run));
+  run.settings.learn.alpha = 0.25;
+  try {
+    ex.ensure_trained(run);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("/learn/alpha"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Experiment, FixedAlphaRunNames) {
+  EXPECT_EQ(fixed_alpha_method(-1), "fixed-alpha-1");
+  EXPECT_EQ(fixed_alpha_method(1), "fixed-alpha1");
+  EXPECT_EQ(fixed_alpha_method(0.25), "fixed-alpha0.25");
+  EXPECT_EQ(fixed_alpha_method(-0.0), "fixed-alpha0");
+  EXPECT_EQ(fs::path(fixed_alpha_run(tiny_run(), -0.5, "runs", 3).dir).filename(), "fixed-alpha-0.5-r2t-s3");
+}
+
+const std::string kSchellingHeader = "k,cooperate_mean,cooperate_sem,defect_mean,defect_sem,episodes";
+
+SchellingOptions tiny_schelling(const fs::path& out) {
+  SchellingOptions o;
+  o.base = tiny_run();
+  o.test.episodes = 2;
+  o.planner.enabled = false;
+  o.out = out.string();
+  return o;
+}
+
+TEST(Schelling, WritesTheDiagramThenReusesRunsAndCells) {
+  const fs::path out = scratch("schelling");
+  SchellingOptions o = tiny_schelling(out);
+  o.planner.enabled = true;
+  o.planner.episodes = 1;
+  const SchellingResult first = run_schelling(o, never, false);
+  ASSERT_TRUE(first.complete);
+  EXPECT_EQ(first.work.trained, 2);
+  EXPECT_EQ(first.work.evaluated, 7) << "six values of k and the planner";
+  ASSERT_TRUE(first.planner.has_value());
+  EXPECT_EQ(first.planner->n, 1);
+  EXPECT_TRUE(std::isfinite(first.planner->mean));
+  ASSERT_EQ(first.rows.size(), 6u) << "k = 0..N-1 for N = 6";
+  const std::string csv = read_file((out / "schelling.csv").string());
+  expect_complete_csv(csv, kSchellingHeader, 6);
+  for (const SchellingRow& row : first.rows) {
+    EXPECT_EQ(row.cooperate.n, 2);
+    EXPECT_EQ(row.defect.n, 2);
+  }
+  EXPECT_TRUE(fs::exists(out / "runs" / "fixed-alpha1-r2t-s1" / "checkpoint.pt"));
+  EXPECT_TRUE(fs::exists(out / "runs" / "fixed-alpha-1-r2t-s1" / "checkpoint.pt"));
+
+  const auto written = fs::last_write_time(out / "runs" / "fixed-alpha-1-r2t-s1" / "checkpoint.pt");
+  const SchellingResult again = run_schelling(o, never, false);
+  EXPECT_EQ(again.work.reused, 2);
+  EXPECT_EQ(again.work.trained + again.work.resumed + again.work.evaluated, 0);
+  EXPECT_EQ(again.work.evaluations_reused, 7);
+  EXPECT_EQ(fs::last_write_time(out / "runs" / "fixed-alpha-1-r2t-s1" / "checkpoint.pt"), written);
+  EXPECT_EQ(read_file((out / "schelling.csv").string()), csv);
+
+  // The same policies taken from another folder (as a sweep's runs/) give the same diagram.
+  SchellingOptions from = tiny_schelling(scratch("schelling_from"));
+  from.from = (out / "runs").string();
+  const SchellingResult taken = run_schelling(from, never, false);
+  EXPECT_EQ(taken.work.trained, 0);
+  EXPECT_EQ(taken.work.reused, 2);
+  EXPECT_EQ(read_file(from.out + "/schelling.csv"), csv);
+  expect_plot(out / "schelling");
+}
+
+TEST(Schelling, MissingPolicyInFromFolderIsAnError) {
+  SchellingOptions o = tiny_schelling(scratch("schelling_missing"));
+  o.from = o.out;
+  EXPECT_THROW(run_schelling(o, never, false), Error);
+}
+
+TEST(Schelling, RoleDrawsPlaceKCooperatorsBesideARandomFocalModule) {
+  std::vector<int> focal_counts(6, 0);
+  for (std::uint64_t seed = 0; seed < 60; ++seed) {
+    for (int k = 0; k < 6; ++k) {
+      const RoleDraw c = draw_roles(6, k, true, seed), d = draw_roles(6, k, false, seed);
+      EXPECT_EQ(std::count(c.cooperates.begin(), c.cooperates.end(), true), k + 1);
+      EXPECT_EQ(std::count(d.cooperates.begin(), d.cooperates.end(), true), k);
+      EXPECT_EQ(c.focal, d.focal);
+      EXPECT_TRUE(c.cooperates[static_cast<std::size_t>(c.focal)]);
+      EXPECT_FALSE(d.cooperates[static_cast<std::size_t>(d.focal)]);
+      for (int i = 0; i < 6; ++i) {
+        if (i != c.focal) {
+          EXPECT_EQ(c.cooperates[static_cast<std::size_t>(i)], d.cooperates[static_cast<std::size_t>(i)]);
+        }
+      }
+    }
+    ++focal_counts[static_cast<std::size_t>(draw_roles(6, 2, true, seed).focal)];
+  }
+  for (const int count : focal_counts) EXPECT_GT(count, 0) << "every module is sometimes the focal one";
+  EXPECT_THROW(draw_roles(6, 6, true, 1), Error);
+}
+
+/// Acts with one constant on every component and sets a coordination input of its own,
+/// which the mixed population must overwrite.
+class ConstantController final : public Controller {
+ public:
+  explicit ConstantController(float value) : value_(value) {}
+  void begin_episode(Env& env, std::uint64_t) override {
+    env.set_coordination(std::vector<float>(static_cast<std::size_t>(env.size()), 0.5f));
+  }
+  void act(const Env&, std::span<float> actions) override { std::fill(actions.begin(), actions.end(), value_); }
+
+ private:
+  float value_;
+};
+
+TEST(Schelling, MixedPopulationGivesEachModuleItsRolesAlphaAndPolicy) {
+  auto task = std::make_shared<const Task>(make_task(tiny_run().env.task, 0.5));
+  Env env(task, tiny_run().env);
+  MixedPopulationController mixed(std::make_unique<ConstantController>(0.25f), std::make_unique<ConstantController>(-0.75f));
+  std::vector<float> actions(static_cast<std::size_t>(env.size()) * Env::kActionSize);
+  const auto coordination = [&](int i) {
+    return env.observations()[static_cast<std::size_t>(i * env.observation_size() + obs::kCoordination)];
+  };
+  for (int k = 0; k < env.size(); ++k) {
+    for (const bool focal_cooperates : {true, false}) {
+      const RoleDraw roles = draw_roles(env.size(), k, focal_cooperates, 7);
+      mixed.set_roles(roles.cooperates);
+      env.reset(7);
+      mixed.begin_episode(env, 7);
+      for (int step = 0; step < 2; ++step) {
+        int plus = 0, minus = 0;
+        for (int i = 0; i < env.size(); ++i) {
+          plus += coordination(i) == 1.0f ? 1 : 0;
+          minus += coordination(i) == -1.0f ? 1 : 0;
+        }
+        EXPECT_EQ(plus, k + (focal_cooperates ? 1 : 0)) << "k " << k << " step " << step;
+        EXPECT_EQ(plus + minus, env.size());
+        mixed.act(env, actions);
+        for (int i = 0; i < env.size(); ++i) {
+          const float expected = roles.cooperates[static_cast<std::size_t>(i)] ? 0.25f : -0.75f;
+          EXPECT_EQ(coordination(i), expected > 0 ? 1.0f : -1.0f);
+          for (int c = 0; c < Env::kActionSize; ++c) {
+            EXPECT_EQ(actions[static_cast<std::size_t>(i * Env::kActionSize + c)], expected);
+          }
+        }
+        env.step(actions);
+      }
+    }
+  }
+}
+
+/// A folder of policies holding one tiny ippo1 policy on r2t.
+fs::path tiny_policies(const std::string& name) {
+  const fs::path dir = scratch(name);
+  tiny_policy(dir, "ippo1");
+  return dir;
+}
+
+PolicySource tiny_source(const fs::path& policies) {
+  PolicySource source;
+  source.policies = policies.string();
+  source.method = "ippo1";
+  return source;
+}
+
+TEST(Generalize, TestsOnOtherTasksBesideTheOnTaskResult) {
+  const fs::path policies = tiny_policies("generalize_policies");
+  GeneralizeOptions o;
+  o.train = tiny_run().env;
+  EnvSettings r2a = o.train;
+  r2a.task.name = "r2a";
+  o.tests = {r2a, o.train};
+  o.policy = tiny_source(policies);
+  o.test.episodes = 2;
+  o.planner.enabled = false;
+  o.out = (policies / "out").string();
+  const GeneralizeResult r = run_generalize(o, never, false);
+  ASSERT_TRUE(r.complete);
+  ASSERT_EQ(r.rows.size(), 2u) << "the training task once, then r2a";
+  EXPECT_TRUE(r.rows[0].on_task);
+  EXPECT_EQ(r.rows[1].task, "r2a");
+  EXPECT_EQ(r.rows[1].summary.episodes, 2);
+  expect_complete_csv(read_file(o.out + "/generalize.csv"),
+                      "train_task,test_task,on_task,controller,MC,MC_sem,AT,AT_sem,CR,CR_sem,episodes,seeds", 2, 4);
+  expect_plot(fs::path(o.out) / "generalize");
+}
+
+TEST(Generalize, AnotherNumberOfModulesIsAClearError) {
+  const fs::path policies = tiny_policies("generalize_mismatch");
+  GeneralizeOptions o;
+  o.train = tiny_run().env;
+  EnvSettings bigger = o.train;
+  bigger.task.name = "r2a";
+  bigger.task.modules = 8;
+  o.tests = {bigger};
+  o.policy = tiny_source(policies);
+  o.planner.enabled = false;
+  o.out = (policies / "out").string();
+  try {
+    run_generalize(o, never, false);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("6"), std::string::npos) << m;
+    EXPECT_NE(m.find("8"), std::string::npos) << m;
+    EXPECT_NE(m.find("modules"), std::string::npos) << m;
+  }
+  // The policy itself checks too: trained for 6 modules, asked to run 8.
+  o.train = bigger;
+  o.train.task.name = "r2t";
+  o.tests = {};
+  EXPECT_THROW(run_generalize(o, never, false), Error);
+}
+
+TEST(Generalize, MissingPoliciesAreNamed) {
+  GeneralizeOptions o;
+  o.train = tiny_run().env;
+  o.policy = tiny_source(scratch("generalize_none"));
+  o.policy.seeds = {4};
+  o.out = (scratch("generalize_none") / "out").string();
+  try {
+    run_generalize(o, never, false);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("ippo1-r2t-s4"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Termination, FixedStepsAndTheDistributedPoint) {
+  const fs::path policies = tiny_policies("termination_policies");
+  TerminationOptions o;
+  o.env = tiny_run().env;
+  o.policy = tiny_source(policies);
+  o.fixed_steps = {10, 25, 60};
+  o.test.episodes = 2;
+  o.planner.enabled = false;
+  o.out = (policies / "out").string();
+  const TerminationResult r = run_termination(o, never, false);
+  ASSERT_TRUE(r.complete);
+  ASSERT_EQ(r.rows.size(), 4u);
+  EXPECT_EQ(r.rows[0].summary.steps.mean, 10);
+  EXPECT_EQ(r.rows[1].summary.steps.mean, 25);
+  EXPECT_EQ(r.rows[2].summary.steps.mean, 60) << "t_max is raised to a longer fixed count";
+  EXPECT_EQ(r.rows[3].termination, "distributed");
+  EXPECT_LE(r.rows[3].summary.steps.mean, o.env.episode.t_max);
+  expect_complete_csv(read_file(o.out + "/termination.csv"),
+                      "termination,steps,steps_sem,MC,MC_sem,AT,AT_sem,CR,CR_sem,episodes,seeds", 4, 1);
+  const TerminationResult again = run_termination(o, never, false);
+  EXPECT_EQ(again.work.evaluated, 0);
+  EXPECT_EQ(again.work.evaluations_reused, 4);
+  o.fixed_steps = {10, 10};
+  EXPECT_THROW(run_termination(o, never, false), Error);
+  expect_plot(fs::path(o.out) / "termination");
+}
+
+TEST(Plot, WithoutGnuplotTheScriptIsWrittenAndThePlotSkipped) {
+  const fs::path out = scratch("no_gnuplot");
+  PlotSpec plot;
+  plot.title = "t";
+  plot.series.push_back({"MC", SeriesStyle::band, {0, 1}, {50, 60}, {1, 2}, {}, 0});
+  const std::string saved = std::getenv("PATH") != nullptr ? std::getenv("PATH") : "";
+  ::setenv("PATH", out.c_str(), 1);  // an empty folder: no gnuplot there
+  const PlotStatus status = write_plot(plot, (out / "figure").string());
+  ::setenv("PATH", saved.c_str(), 1);
+  EXPECT_EQ(status, PlotStatus::gnuplot_missing);
+  EXPECT_TRUE(fs::exists(out / "figure.gp"));
+  EXPECT_FALSE(fs::exists(out / "figure.png"));
+  EXPECT_NE(to_string(status).find("gnuplot"), std::string::npos);
+}
+
+}  // namespace
