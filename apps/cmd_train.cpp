@@ -38,6 +38,8 @@ void add_train(CLI::App& app, Run& run) {
       std::unique_ptr<Trainer> trainer;
       if (!resume.empty()) {
         trainer = Trainer::resume(resume);
+        const LearnSettings& l = trainer->settings().learn;
+        if (!l.warm_start.empty() && l.warm_start_bc_coef > 0) trainer->set_demonstrations(read_demonstrations(l.warm_start));
         std::fprintf(stderr, "resuming %s at iteration %d (%lld agent-steps)\n", resume.c_str(), trainer->iteration(),
                      static_cast<long long>(trainer->agent_steps()));
       } else {

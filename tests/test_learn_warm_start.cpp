@@ -94,4 +94,33 @@ TEST(WarmStart, MissingFileNamesIt) {
   }
 }
 
+TEST(WarmStart, CloningWeightDecaysLinearlyToZero) {
+  EXPECT_DOUBLE_EQ(cloning_weight(0.5, 1000, 0), 0.5);
+  EXPECT_DOUBLE_EQ(cloning_weight(0.5, 1000, 500), 0.25);
+  EXPECT_DOUBLE_EQ(cloning_weight(0.5, 1000, 1000), 0.0);
+  EXPECT_DOUBLE_EQ(cloning_weight(0.5, 1000, 5000), 0.0);
+}
+
+TEST(WarmStart, CloningTermPullsPpoTowardsTheDemonstrations) {
+  const fs::path dir = scratch("term");
+  RunSettings s = small();
+  auto task = std::make_shared<const Task>(make_task(s.env.task, s.env.world.radius));
+  GreedyController greedy;
+  const std::string file = (dir / "demos.h5").string();
+  record_dataset(file, {task}, s.env, greedy, {.episodes = 4, .seed = 2, .planner = "greedy"}, false);
+  const Demonstrations demos = read_demonstrations(file);
+  const torch::Tensor all = torch::arange(demos.observations.size(0));
+  std::vector<double> errors;
+  for (const double coef : {0.0, 5.0}) {
+    s.learn.warm_start_bc_coef = coef;
+    Trainer t(s, 3, (dir / ("coef" + std::to_string(errors.size()))).string());
+    t.set_demonstrations(demos);
+    const nlohmann::json row = t.iterate();
+    EXPECT_DOUBLE_EQ(row["bc_weight"].get<double>(), coef);
+    torch::NoGradGuard no_grad;
+    errors.push_back(cloning_error(t.learner().actor(), demos, all).item<double>());
+  }
+  EXPECT_LT(errors[1], 0.95 * errors[0]) << "without " << errors[0] << ", with " << errors[1];
+}
+
 }  // namespace

@@ -25,11 +25,16 @@ Demonstrations demonstrations_of(const Dataset& dataset) {
   return {torch::tensor(observations).reshape({n, obs}), torch::tensor(actions).reshape({n, Env::kActionSize})};
 }
 
-CloningStats warm_start_from_file(Trainer& trainer, const std::string& path) {
+Demonstrations read_demonstrations(const std::string& path) {
   const Dataset dataset = read_dataset(path);
   if (dataset.episodes.empty()) throw Error(path + ": the dataset holds no episode to learn from");
+  return demonstrations_of(dataset);
+}
+
+CloningStats warm_start_from_file(Trainer& trainer, const std::string& path) {
+  Demonstrations demos = read_demonstrations(path);
   try {
-    return trainer.warm_start(demonstrations_of(dataset));
+    return trainer.warm_start(std::move(demos));
   } catch (const Error& e) {
     throw Error(path + ": " + e.what());
   }

@@ -10,7 +10,11 @@ namespace ffr {
 /// acted (not yet terminated), with its observation and the action it was given.
 Demonstrations demonstrations_of(const Dataset& dataset);
 
-/// Reads the HDF5 demonstrations at `path` and clones them into the trainer's actor.
+/// The decisions of the HDF5 demonstrations at `path`; throws Error naming the file when
+/// it is unreadable or holds no episode.
+Demonstrations read_demonstrations(const std::string& path);
+
+/// Reads the demonstrations at `path` and clones them into the trainer's actor.
 CloningStats warm_start_from_file(Trainer& trainer, const std::string& path);
 
 }  // namespace ffr

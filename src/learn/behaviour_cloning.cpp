@@ -14,6 +14,16 @@ double mean_squared_error(Actor& actor, const torch::Tensor& obs, const torch::T
 
 }  // namespace
 
+double cloning_weight(double coef, std::int64_t bc_steps, std::int64_t agent_steps) {
+  return coef * std::max(0.0, 1.0 - static_cast<double>(agent_steps) / static_cast<double>(bc_steps));
+}
+
+torch::Tensor cloning_error(Actor& actor, const Demonstrations& demos, const torch::Tensor& idx) {
+  return (actor->mean(demos.observations.index_select(0, idx)) - demos.actions.index_select(0, idx).clamp(-1, 1))
+      .pow(2)
+      .mean();
+}
+
 CloningStats clone_behaviour(Actor& actor, const Demonstrations& demos, int epochs, int minibatch, double lr,
                              Rng& rng) {
   const torch::Tensor targets = demos.actions.clamp(-1, 1);
@@ -29,8 +39,7 @@ CloningStats clone_behaviour(Actor& actor, const Demonstrations& demos, int epoc
     const torch::Tensor order = permutation(n, rng);
     for (long start = 0; start < n; start += minibatch) {
       const torch::Tensor idx = order.slice(0, start, std::min(n, start + minibatch));
-      const torch::Tensor loss =
-          (actor->mean(demos.observations.index_select(0, idx)) - targets.index_select(0, idx)).pow(2).mean();
+      const torch::Tensor loss = cloning_error(actor, demos, idx);
       optimizer.zero_grad();
       loss.backward();
       optimizer.step();

@@ -41,6 +41,8 @@ struct LearnSettingsFields {
     visit("learn", "warm_start", l.warm_start);
     visit("learn", "warm_start_epochs", l.warm_start_epochs);
     visit("learn", "warm_start_lr", l.warm_start_lr);
+    visit("learn", "warm_start_bc_coef", l.warm_start_bc_coef);
+    visit("learn", "warm_start_bc_steps", l.warm_start_bc_steps);
     visit("learn", "meta_estimator", l.meta_estimator);
     visit("learn", "lcf_std_init", l.lcf_std_init);
     visit("learn", "checkpoint_every", l.checkpoint_every);
@@ -87,6 +89,9 @@ void validate(const LearnSettings& s) {
   require(s.checkpoint_every >= 1, "checkpoint_every", "must be >= 1", s.checkpoint_every);
   require(s.warm_start_epochs >= 1, "warm_start_epochs", "must be >= 1", s.warm_start_epochs);
   require(s.warm_start_lr > 0, "warm_start_lr", "must be > 0", s.warm_start_lr);
+  require(s.warm_start_bc_coef >= 0, "warm_start_bc_coef", "must be >= 0", s.warm_start_bc_coef);
+  require(s.warm_start_bc_steps >= 1, "warm_start_bc_steps", "must be >= 1",
+          static_cast<double>(s.warm_start_bc_steps));
 }
 
 nlohmann::json run_settings_to_json(const RunSettings& s) {

@@ -45,6 +45,10 @@ struct LearnSettings {
   std::string warm_start;
   int warm_start_epochs = 20;
   double warm_start_lr = 1e-3;
+  /// Weight of a behaviour-cloning term added to the PPO loss, decaying linearly to 0 over
+  /// warm_start_bc_steps agent-steps; 0: pretraining only.
+  double warm_start_bc_coef = 0.0;
+  std::int64_t warm_start_bc_steps = 1'000'000;
 };
 
 /// Everything a training run is configured by: the environment and the learner.

@@ -87,7 +87,7 @@ torch::Tensor PpoLearner::values(int k, const torch::Tensor& critic_input) {
   return normalizers_[k].denormalize(critics_[k]->forward(critic_input).squeeze(-1));
 }
 
-nlohmann::json PpoLearner::update(const SampleBatch& b, Rng& rng) {
+nlohmann::json PpoLearner::update(const SampleBatch& b, Rng& rng, const CloningTerm& cloning) {
   const long n = b.size();
   const int heads = static_cast<int>(critics_.size());
   Standardized policy_advantage;
@@ -121,8 +121,14 @@ nlohmann::json PpoLearner::update(const SampleBatch& b, Rng& rng) {
       const torch::Tensor v_clipped = v_old + (v - v_old).clamp(-s_.value_clip, s_.value_clip);
       value_loss = value_loss + torch::max((v - target).pow(2), (v_clipped - target).pow(2)).mean();
     }
-    const torch::Tensor loss =
+    torch::Tensor loss =
         policy_loss + s_.value_coef * value_loss - s_.entropy_coef * gaussian_entropy(actor_->log_std());
+    if (cloning.weight > 0) {
+      const long rows = cloning.demos->observations.size(0);
+      std::vector<long> picked(static_cast<std::size_t>(idx.size(0)));
+      for (long& row : picked) row = static_cast<long>(rng() % static_cast<std::uint64_t>(rows));
+      loss = loss + cloning.weight * cloning_error(actor_, *cloning.demos, torch::tensor(picked, torch::kLong));
+    }
     optimizer_->zero_grad();
     loss.backward();
     torch::nn::utils::clip_grad_norm_(parameters, s_.max_grad_norm);

@@ -7,6 +7,7 @@
 
 #include "env/rng.hpp"
 #include "learn/batch.hpp"
+#include "learn/behaviour_cloning.hpp"
 #include "learn/learn_settings.hpp"
 #include "learn/method.hpp"
 #include "learn/networks.hpp"
@@ -39,7 +40,7 @@ class PpoLearner {
   torch::Tensor values(int k, const torch::Tensor& critic_input);
 
   /// PPO epochs then, for methods that have one, the meta step. Returns loss figures.
-  nlohmann::json update(const SampleBatch& batch, Rng& rng);
+  nlohmann::json update(const SampleBatch& batch, Rng& rng, const CloningTerm& cloning = {});
 
   void save(torch::serialize::OutputArchive& archive) const;
   void load(torch::serialize::InputArchive& archive);

@@ -108,14 +108,19 @@ bool Trainer::run(const std::atomic<bool>& stop, bool show_progress) {
   return agent_steps_ >= budget;
 }
 
-CloningStats Trainer::warm_start(const Demonstrations& demos) {
+void Trainer::set_demonstrations(Demonstrations demos) {
   const long size = demos.observations.dim() == 2 ? demos.observations.size(1) : -1;
   if (size != env_->observation_size()) {
     throw Error("the demonstrations' observation size is " + std::to_string(size) + " but task " + task_->name +
                 " observes " + std::to_string(env_->observation_size()) + " values per module");
   }
+  demos_ = std::move(demos);
+}
+
+CloningStats Trainer::warm_start(Demonstrations demos) {
   if (iteration_ > 0) throw Error("a warm start comes before the first iteration");
-  return clone_behaviour(learner_->actor(), demos, settings_.learn.warm_start_epochs, settings_.learn.minibatch,
+  set_demonstrations(std::move(demos));
+  return clone_behaviour(learner_->actor(), demos_, settings_.learn.warm_start_epochs, settings_.learn.minibatch,
                          settings_.learn.warm_start_lr, rng_);
 }
 
@@ -163,7 +168,11 @@ nlohmann::json Trainer::iterate() {
   batch.modules = index.remainder(task_->size());
   batch.noise = torch::from_blob(buf.noise.data(), {a}).index_select(0, index.remainder(a)).clone();
 
-  row.update(learner_->update(batch, rng_));
+  const LearnSettings& l = settings_.learn;
+  const double bc_weight =
+      demos_.observations.defined() ? cloning_weight(l.warm_start_bc_coef, l.warm_start_bc_steps, agent_steps_) : 0.0;
+  row.update(learner_->update(batch, rng_, {&demos_, bc_weight}));
+  row["bc_weight"] = bc_weight;
   row.update(method_->stats());
   ++iteration_;
   agent_steps_ += static_cast<std::int64_t>(keep.size());
@@ -298,7 +307,7 @@ void Trainer::write_metrics() const {
   static const char* columns[] = {"iteration", "agent_steps", "wall_seconds", "samples", "steps", "mean_return",
                                   "MC", "AT", "CR", "policy_loss", "value_loss", "approx_kl", "clip_fraction",
                                   "log_std", "meta_weight", "alpha_mean", "alpha_min", "alpha_max", "lcf_mean",
-                                  "lcf_std"};
+                                  "lcf_std", "bc_weight"};
   std::ostringstream csv;
   for (std::size_t c = 0; c < std::size(columns); ++c) csv << (c ? "," : "") << columns[c];
   csv << '\n';

@@ -31,9 +31,13 @@ class Trainer {
   /// learn.checkpoint_every iterations, at the end and on stop. Returns true if finished.
   bool run(const std::atomic<bool>& stop, bool show_progress);
 
-  /// Behaviour cloning of the actor before the first iteration (learn.warm_start); throws
-  /// Error when the demonstrations' observation size is not the task's.
-  CloningStats warm_start(const Demonstrations& demos);
+  /// Behaviour cloning of the actor before the first iteration (learn.warm_start); keeps
+  /// the demonstrations for the decaying cloning term. Throws Error when their observation
+  /// size is not the task's.
+  CloningStats warm_start(Demonstrations demos);
+  /// The demonstrations of the cloning term alone (a resumed run: the clone is in its
+  /// checkpoint, the demonstrations are not).
+  void set_demonstrations(Demonstrations demos);
 
   /// One iteration: collect, GAE, update. Returns its metrics row.
   nlohmann::json iterate();
@@ -65,6 +69,7 @@ class Trainer {
   std::int64_t agent_steps_ = 0;
   double elapsed_ = 0;
   std::vector<nlohmann::json> history_;
+  Demonstrations demos_;
 };
 
 /// Size of the critics' input for a method: o, or [o; mean o_j; mean a_j] for MFPPO.
