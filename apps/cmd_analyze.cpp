@@ -1,6 +1,7 @@
 #include <cstdio>
 
 #include "analysis/generalize.hpp"
+#include "analysis/scale.hpp"
 #include "analysis/schelling.hpp"
 #include "analysis/termination_analysis.hpp"
 #include "commands.hpp"
@@ -39,6 +40,19 @@ struct PolicyOptions {
 };
 
 std::string invocation(const CLI::App& command) { return "ffr analyze " + command.get_name() + "\n" + command.config_to_str(); }
+
+/// The fields every analysis of one task's policies takes from the command line.
+template <class Options>
+void resolve_policy_analysis(Options& o, const CLI::App& command, const SettingsOptions& settings,
+                             const PolicyOptions& po, const AnalysisOptions& ao) {
+  const RunSettings run = po.run_settings(settings);
+  o.env = run.env;
+  o.policy = po.source(run.learn);
+  o.test = ao.test;
+  o.planner = ao.planner();
+  o.out = ao.out_or(command.get_name(), o.env.task.name);
+  o.invocation = invocation(command);
+}
 
 void add_schelling(CLI::App& analyze, Run& run) {
   auto* schelling = analyze.add_subcommand("schelling", "Schelling diagram: a module's payoff as cooperator and defector");
@@ -122,16 +136,40 @@ void add_termination(CLI::App& analyze, Run& run) {
   termination->callback([&run, termination] {
     run = [termination] {
       TerminationOptions o = to;
-      const RunSettings settings = po.run_settings(options);
-      o.env = settings.env;
-      o.policy = po.source(settings.learn);
-      o.test = ao.test;
-      o.planner = ao.planner();
-      o.out = ao.out_or("termination", o.env.task.name);
-      o.invocation = invocation(*termination);
+      resolve_policy_analysis(o, *termination, options, po, ao);
       const TerminationResult result = run_termination(o, stop_on_signal(), true);
       if (result.complete) std::printf("%s", termination_csv(result.rows).c_str());
       report_outcome(result, o.out, "termination");
+    };
+  });
+}
+
+void add_scale(CLI::App& analyze, Run& run) {
+  auto* scale = analyze.add_subcommand("scale", "A method's policies with more or fewer modules, and modules failing or joining");
+  static SettingsOptions options;
+  static AnalysisOptions ao;
+  static PolicyOptions po;
+  static ScaleOptions so;
+  options.add_to(*scale);
+  ao.add_to(*scale);
+  po.add_to(*scale);
+  // --modules is the list of test sizes here; the policies' size is task.modules (--set).
+  scale->remove_option(scale->get_option("--modules"));
+  scale->add_option("--modules", so.modules, "Comma-separated module counts at the start of the test episodes")
+      ->delimiter(',')
+      ->capture_default_str();
+  scale->add_option("--remove", so.remove, "Also test with this many modules failing mid-episode")->check(CLI::NonNegativeNumber);
+  scale->add_option("--add", so.add, "Also test with this many modules joining mid-episode")->check(CLI::NonNegativeNumber);
+  scale->add_option("--at", so.at_step, "Control step of the failure or joining")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  scale->callback([&run, scale] {
+    run = [scale] {
+      ScaleOptions o = so;
+      resolve_policy_analysis(o, *scale, options, po, ao);
+      const ScaleResult result = run_scale(o, stop_on_signal(), true);
+      if (result.complete) std::printf("%s", scale_csv(result.rows).c_str());
+      report_outcome(result, o.out, "scale");
     };
   });
 }
@@ -158,10 +196,11 @@ std::string AnalysisOptions::out_or(const std::string& analysis, const std::stri
 }
 
 void add_analyze(CLI::App& app, Run& run) {
-  auto* analyze = app.add_subcommand("analyze", "Analyses of trained policies: schelling, generalize, termination");
+  auto* analyze = app.add_subcommand("analyze", "Analyses of trained policies: schelling, generalize, scale, termination");
   analyze->require_subcommand(1);
   add_schelling(*analyze, run);
   add_generalize(*analyze, run);
+  add_scale(*analyze, run);
   add_termination(*analyze, run);
 }
 

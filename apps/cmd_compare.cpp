@@ -2,6 +2,7 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/compare.hpp"
+#include "analysis/process_group.hpp"
 #include "commands.hpp"
 #include "env/file_io.hpp"
 #include "env/run_info.hpp"
@@ -45,6 +46,7 @@ void add_compare(CLI::App& app, Run& run) {
       o.planner = !no_planner;
       if (!out.empty()) ensure_writable_dir(out);
       const std::vector<CompareRow> rows = run_compare(tasks, o, true);
+      if (!ProcessGroup::world().is_root()) return;  // an MPI rank: its trainings are done
       const std::string markdown = compare_markdown(rows);
       std::printf("%s", markdown.c_str());
       if (out.empty()) return;

@@ -1,5 +1,6 @@
 // Training cost: end-to-end agent-steps/s of whole iterations (collection, GAE, PPO epochs,
-// meta step), and the PPO update's cost per 1,000 samples at 1 and 2 libtorch threads.
+// meta step), and the PPO update's cost per 1,000 samples, at 1 and 2 libtorch threads and
+// 1 and 2 OpenBLAS threads.
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
@@ -26,9 +27,11 @@ std::string scratch() {
   return dir.string();
 }
 
-/// Arg: libtorch threads. One iteration = 16 worlds x 12 modules until their episodes end.
+/// Args: libtorch threads, OpenBLAS threads. One iteration = 16 worlds x 12 modules until
+/// their episodes end.
 void train_iteration(benchmark::State& state, const std::string& algo) {
   Trainer trainer(r2t12(algo, static_cast<int>(state.range(0))), 1, scratch());
+  configure_threads(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   std::int64_t samples = 0;
   for (auto _ : state) {
     const std::int64_t before = trainer.agent_steps();
@@ -42,7 +45,7 @@ void train_iteration(benchmark::State& state, const std::string& algo) {
 /// The PPO update alone on a synthetic batch, reported per 1,000 samples.
 void update(benchmark::State& state) {
   const RunSettings s = r2t12("appo", static_cast<int>(state.range(0)));
-  configure_threads(s.learn.torch_threads);
+  configure_threads(s.learn.torch_threads, static_cast<int>(state.range(1)));
   auto method = make_method(s.learn, 12);
   const int obs = 77;
   PpoLearner learner(s.learn, *method, obs, obs);
@@ -69,8 +72,11 @@ void update(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK_CAPTURE(train_iteration, appo, std::string("appo"))->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Iterations(3)->UseRealTime();
-BENCHMARK_CAPTURE(train_iteration, ippo1, std::string("ippo1"))->Arg(1)->Unit(benchmark::kSecond)->Iterations(3)->UseRealTime();
-BENCHMARK(update)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
+// {libtorch threads, OpenBLAS threads}
+BENCHMARK_CAPTURE(train_iteration, appo, std::string("appo"))
+    ->Args({1, 1})->Args({2, 1})->Args({1, 2})->Unit(benchmark::kSecond)->Iterations(3)->UseRealTime();
+BENCHMARK_CAPTURE(train_iteration, ippo1, std::string("ippo1"))
+    ->Args({1, 1})->Unit(benchmark::kSecond)->Iterations(3)->UseRealTime();
+BENCHMARK(update)->Args({1, 1})->Args({2, 1})->Args({1, 2})->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
 
 BENCHMARK_MAIN();

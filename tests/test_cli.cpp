@@ -13,25 +13,16 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "shell.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-struct Outcome {
-  int status;
-  std::string output;  // stdout and stderr together
-};
+using ffr::test::Outcome;
 
-Outcome ffr(const std::string& args) {
-  const std::string command = std::string(FFR_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) output += buffer;
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
+Outcome ffr(const std::string& args) { return ffr::test::shell(std::string(FFR_BINARY) + " " + args); }
 
 class Cli : public ::testing::Test {
  protected:

@@ -14,6 +14,7 @@
 #include "analysis/experiment.hpp"
 #include "analysis/generalize.hpp"
 #include "analysis/plot.hpp"
+#include "analysis/scale.hpp"
 #include "analysis/schelling.hpp"
 #include "analysis/sweep_alpha.hpp"
 #include "analysis/termination_analysis.hpp"
@@ -447,6 +448,70 @@ TEST(Termination, FixedStepsAndTheDistributedPoint) {
   o.fixed_steps = {10, 10};
   EXPECT_THROW(run_termination(o, never, false), Error);
   expect_plot(fs::path(o.out) / "termination");
+}
+
+TEST(Scale, OtherModuleCountsAndMidEpisodeChangesWithThePlannerReplanning) {
+  // APPO trained at 6 modules: at 7 and 8 every module takes the population's mean alpha.
+  const fs::path policies = scratch("scale_policies");
+  tiny_policy(policies, "appo");
+  ScaleOptions o;
+  o.env = tiny_run().env;
+  o.policy = tiny_source(policies);
+  o.policy.method = "appo";
+  o.modules = {7, 8};
+  o.remove = 1;
+  o.add = 2;
+  o.at_step = 10;
+  o.test.episodes = 2;
+  o.planner.episodes = 1;
+  o.out = (policies / "out").string();
+  const ScaleResult r = run_scale(o, never, false);
+  ASSERT_TRUE(r.complete);
+  ASSERT_EQ(r.rows.size(), 12u) << "2 counts x 3 scenarios x (policy, planner)";
+  EXPECT_EQ(r.rows[0].modules, 7);
+  EXPECT_EQ(r.rows[0].scenario, "steady");
+  EXPECT_EQ(r.rows[0].controller, "appo");
+  EXPECT_EQ(r.rows[0].summary.episodes, 2);
+  EXPECT_EQ(r.rows[1].controller, "planner:rrtstar");
+  EXPECT_EQ(r.rows[1].summary.episodes, 1);
+  EXPECT_EQ(r.rows[2].scenario, "remove1-at10");
+  EXPECT_EQ(r.rows[4].scenario, "add2-at10");
+  for (const ScaleRow& row : r.rows) {
+    if (row.scenario != "steady") {
+      EXPECT_GE(row.summary.steps.mean, 10) << row.scenario;
+    }
+  }
+  EXPECT_GT(r.rows[3].summary.congruence.mean, 50) << "the planner plans again after a failure";
+  EXPECT_GT(r.rows[5].summary.congruence.mean, 50) << "and after modules join";
+  expect_complete_csv(read_file(o.out + "/scale.csv"),
+                      "modules,scenario,controller,MC,MC_sem,AT,AT_sem,CR,CR_sem,episodes,seeds", 12, 3);
+  const ScaleResult again = run_scale(o, never, false);
+  EXPECT_EQ(again.work.evaluated, 0);
+  EXPECT_EQ(again.work.evaluations_reused, 12);
+  expect_plot(fs::path(o.out) / "scale");
+}
+
+TEST(Scale, ImpossibleCountsAreErrorsBeforeAnyWork) {
+  ScaleOptions o;
+  o.env = tiny_run().env;
+  o.policy = tiny_source(scratch("scale_none"));
+  o.out = (scratch("scale_none") / "out").string();
+  o.modules = {6};
+  o.remove = 1;
+  o.at_step = 10;
+  try {
+    run_scale(o, never, false);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("leaves 5"), std::string::npos) << e.what();
+  }
+  o.remove = 0;
+  o.modules = {8, 8};
+  EXPECT_THROW(run_scale(o, never, false), Error);
+  o.modules = {8};
+  o.add = 1;
+  o.at_step = 40;
+  EXPECT_THROW(run_scale(o, never, false), Error) << "step 40 is past the 40-step episode";
 }
 
 TEST(Plot, WithoutGnuplotTheScriptIsWrittenAndThePlotSkipped) {

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "analysis/planning_controller.hpp"
+#include "analysis/process_group.hpp"
 #include "env/error.hpp"
 #include "env/observation.hpp"
 #include "learn/policy.hpp"
@@ -87,13 +88,33 @@ std::vector<CompareRow> run_compare(const std::vector<EnvSettings>& tasks, const
     throw Error("no trained policy for " + missing + " in " + o.policies +
                 " (train them with ffr train, or pass --train-missing)");
   }
+  // Every policy first, trained where missing; under MPI the ranks share the trainings.
+  struct Job {
+    const EnvSettings* env;
+    std::string method;
+    std::uint64_t seed;
+  };
+  std::vector<Job> jobs;
+  for (const EnvSettings& env : tasks) {
+    for (const std::string& method : o.methods) {
+      for (const std::uint64_t seed : o.seeds) jobs.push_back({&env, method, seed});
+    }
+  }
+  const ProcessGroup& group = ProcessGroup::world();
+  const ProcessGroup::Shared shared = group.share(
+      jobs.size(),
+      [&](std::size_t k) {
+        const Job& job = jobs[k];
+        const std::string dir = policy_dir(o.policies, job.method, job.env->task.name, job.seed);
+        if (!fs::exists(checkpoint_path(dir))) train_policy(*job.env, job.method, job.seed, dir, show_progress);
+        return true;
+      },
+      {});
+  if (!shared.failure.empty()) throw Error(shared.failure);
+  if (!group.is_root()) return {};
   std::vector<CompareRow> rows;
   for (const EnvSettings& env : tasks) {
     for (const std::string& method : o.methods) {
-      for (const std::uint64_t seed : o.seeds) {
-        const std::string dir = policy_dir(o.policies, method, env.task.name, seed);
-        if (!fs::exists(checkpoint_path(dir))) train_policy(env, method, seed, dir, show_progress);
-      }
       rows.push_back(evaluate_method(env, method, o, show_progress));
     }
     if (o.planner) rows.push_back(evaluate_planner(env, o, show_progress));

@@ -38,6 +38,7 @@ std::string policy_dir(const std::string& policies, const std::string& method, c
 
 /// One row per (task, method) and one planner row per task. `tasks` holds each task's
 /// environment settings. Throws Error listing every missing policy unless train_missing.
+/// Under MPI the ranks share the trainings and only the root returns rows (the others none).
 std::vector<CompareRow> run_compare(const std::vector<EnvSettings>& tasks, const CompareOptions& options,
                                     bool show_progress);
 

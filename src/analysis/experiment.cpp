@@ -3,11 +3,13 @@
 #include <cctype>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <sstream>
 
 #include "analysis/compare.hpp"
 #include "analysis/planning_controller.hpp"
+#include "analysis/process_group.hpp"
 #include "plan/execution.hpp"
 #include "env/error.hpp"
 #include "env/file_io.hpp"
@@ -64,11 +66,68 @@ std::string file_stem(const std::string& name) {
   return stem;
 }
 
+nlohmann::json work_json(const WorkCounts& c) {
+  return {{"trained", c.trained},
+          {"resumed", c.resumed},
+          {"reused", c.reused},
+          {"evaluated", c.evaluated},
+          {"evaluations_reused", c.evaluations_reused}};
+}
+
+/// The test episodes of `controller` on `task`: episode e uses episode_seed(seed, 0, e),
+/// as run_rollout numbers them, with or without a module change.
+std::vector<EpisodeMetrics> play(std::shared_ptr<const Task> task, const EnvSettings& env, Controller& controller,
+                                 int episodes, std::uint64_t seed, const ModuleChange& change, bool show_progress) {
+  if (change.modules == 0) {
+    const RolloutOptions options{.episodes = episodes, .seed = seed, .record = false};
+    return run_rollout(task, env, controller, options, show_progress).metrics;
+  }
+  check_module_change(change, env, task->size());
+  std::vector<EpisodeMetrics> metrics;
+  for (int e = 0; e < episodes; ++e) {
+    metrics.push_back(run_changed_episode(task, env, controller, episode_seed(seed, 0, e), change));
+  }
+  return metrics;
+}
+
+/// What a variant adds to a cache key: nothing for the default, so older caches stay valid.
+void add_variant(nlohmann::json& key, const EpisodeVariant& variant) {
+  if (variant.change.modules != 0) key["change"] = {{"modules", variant.change.modules}, {"at_step", variant.change.at_step}};
+}
+
 }  // namespace
+
+std::string change_label(const ModuleChange& change) {
+  if (change.modules == 0) return "";
+  return (change.modules < 0 ? "remove" : "add") + std::to_string(std::abs(change.modules)) + "-at" +
+         std::to_string(change.at_step);
+}
 
 Experiment::Experiment(std::string out, std::string invocation, const std::atomic<bool>& stop, bool show_progress)
     : out_(std::move(out)), invocation_(std::move(invocation)), stop_(stop), show_progress_(show_progress) {
   ensure_writable_dir(out_);
+}
+
+bool Experiment::share(std::size_t items, const std::function<bool(std::size_t)>& work) {
+  const ProcessGroup& group = ProcessGroup::world();
+  if (group.size() == 1) return true;
+  const ProcessGroup::Shared shared = group.share(
+      items, [&](std::size_t k) { return !stopped() && work(k); },
+      [&] { return nlohmann::json{{"rank", group.rank()}, {"work", work_json(counts_)}, {"runs", runs_}}.dump(); });
+  if (!shared.failure.empty()) throw Error(shared.failure);
+  for (const std::string& report : shared.reports) ranks_.push_back(nlohmann::json::parse(report));
+  halted_ = shared.stopped;
+  // The root's own share is in ranks_; what follows at the root is counted afresh.
+  counts_ = {};
+  runs_ = nlohmann::json::array();
+  return !halted_ && group.is_root();
+}
+
+AnalysisOutcome Experiment::unfinished() const {
+  AnalysisOutcome outcome;
+  outcome.work = counts_;
+  outcome.worker = !stopped() && !ProcessGroup::world().is_root();
+  return outcome;
 }
 
 bool Experiment::ensure_trained(const RunRequest& run) {
@@ -147,44 +206,52 @@ nlohmann::json Experiment::cached(const std::string& file, const nlohmann::json&
 }
 
 std::vector<EpisodeMetrics> Experiment::evaluate_policy(const std::string& policy, const EnvSettings& env,
-                                                        const TestEpisodes& test, const std::string& file) {
-  const std::unique_ptr<PolicyController> controller = load_policy(policy, env);
+                                                        const TestEpisodes& test, const std::string& file,
+                                                        const EpisodeVariant& variant) {
+  const std::unique_ptr<PolicyController> controller = load_policy(policy, env, variant.any_module_count);
   auto task = std::make_shared<const Task>(make_task(env.task, env.world.radius));
-  const nlohmann::json key = {
+  nlohmann::json key = {
       {"policy", policy_key(*controller)},
       {"env", env},
       {"episodes", test.episodes},
       {"seed", test.seed},
       {"deterministic", true}};
+  add_variant(key, variant);
   return metrics_from_json(cached(file, key, [&] {
-    note("evaluating " + policy + " on " + task->name + " (" + std::to_string(test.episodes) + " episodes)");
-    const RolloutOptions options{.episodes = test.episodes, .seed = test.seed, .record = false};
-    return metrics_to_json(run_rollout(task, env, *controller, options, show_progress_).metrics);
+    note("evaluating " + policy + " on " + task->name + " (" + std::to_string(task->size()) + " modules, " +
+         std::to_string(test.episodes) + " episodes)");
+    return metrics_to_json(play(task, env, *controller, test.episodes, test.seed, variant.change, show_progress_));
   }));
 }
 
 MetricsSummary Experiment::evaluate_policies(const std::vector<std::string>& policies, const EnvSettings& env,
-                                             const TestEpisodes& test, const std::string& label) {
+                                             const TestEpisodes& test, const std::string& label,
+                                             const EpisodeVariant& variant) {
   std::vector<EpisodeMetrics> episodes;
   for (const std::string& dir : policies) {
     const std::string name = fs::path(dir).filename().string() + "-" + label;
-    const auto m = evaluate_policy(dir, env, test, (fs::path(out_) / "evaluations" / (file_stem(name) + ".json")).string());
+    const auto m = evaluate_policy(dir, env, test, (fs::path(out_) / "evaluations" / (file_stem(name) + ".json")).string(),
+                                   variant);
     episodes.insert(episodes.end(), m.begin(), m.end());
   }
   return summarize(episodes, static_cast<int>(policies.size()));
 }
 
 MetricsSummary Experiment::evaluate_planner(const PlannerReference& planner, const EnvSettings& env,
-                                            std::uint64_t seed) {
+                                            std::uint64_t seed, const EpisodeVariant& variant) {
   auto task = std::make_shared<const Task>(make_task(env.task, env.world.radius));
-  const nlohmann::json key = {{"planner", planner.settings}, {"env", env}, {"episodes", planner.episodes}, {"seed", seed}};
-  const std::string file = (fs::path(out_) / "evaluations" / ("planner-" + file_stem(task->name) + ".json")).string();
+  nlohmann::json key = {{"planner", planner.settings}, {"env", env}, {"episodes", planner.episodes}, {"seed", seed}};
+  add_variant(key, variant);
+  const std::string change = change_label(variant.change);
+  const std::string name = "planner-" + task->name + "-n" + std::to_string(task->size()) + (change.empty() ? "" : "-" + change);
+  const std::string file = (fs::path(out_) / "evaluations" / (file_stem(name) + ".json")).string();
   return summarize(metrics_from_json(cached(file, key, [&] {
-                     note("planning " + task->name + " (" + std::to_string(planner.episodes) + " episodes)");
+                     note("planning " + task->name + " (" + std::to_string(task->size()) + " modules, " +
+                          std::to_string(planner.episodes) + " episodes)");
                      PlanningController controller(planner.settings);
-                     const RolloutOptions options{.episodes = planner.episodes, .seed = seed, .record = false};
                      const EnvSettings planned = planner_episode_settings(env);
-                     return metrics_to_json(run_rollout(task, planned, controller, options, show_progress_).metrics);
+                     return metrics_to_json(
+                         play(task, planned, controller, planner.episodes, seed, variant.change, show_progress_));
                    })),
                    1);
 }
@@ -196,11 +263,8 @@ PlotStatus Experiment::write_results(const std::string& name, const std::string&
   const PlotStatus status = write_plot(plot, stem);
   details["invocation"] = invocation_;
   details["runs"] = runs_;
-  details["work"] = {{"trained", counts_.trained},
-                     {"resumed", counts_.resumed},
-                     {"reused", counts_.reused},
-                     {"evaluated", counts_.evaluated},
-                     {"evaluations_reused", counts_.evaluations_reused}};
+  details["work"] = work_json(counts_);
+  if (!ranks_.empty()) details["ranks"] = ranks_;
   details["results"] = {{"csv", name + ".csv"},
                         {"plot", {name + ".png", name + ".svg"}},
                         {"plot_script", name + ".gp"},
@@ -212,7 +276,10 @@ PlotStatus Experiment::write_results(const std::string& name, const std::string&
 }
 
 void Experiment::note(const std::string& line) const {
-  if (show_progress_) std::fprintf(stderr, "%s\n", line.c_str());
+  if (!show_progress_) return;
+  const ProcessGroup& group = ProcessGroup::world();
+  if (group.size() > 1) std::fprintf(stderr, "[rank %d/%d] ", group.rank(), group.size());
+  std::fprintf(stderr, "%s\n", line.c_str());
 }
 
 bool Experiment::train(const std::string& dir, std::uint64_t seed, std::unique_ptr<Trainer> trainer, bool resumed) {
@@ -227,8 +294,9 @@ void Experiment::record_run(const std::string& dir, std::uint64_t seed, const st
   runs_.push_back({{"dir", dir}, {"seed", seed}, {"status", status}});
 }
 
-std::unique_ptr<PolicyController> load_policy(const std::string& dir, const EnvSettings& env) {
+std::unique_ptr<PolicyController> load_policy(const std::string& dir, const EnvSettings& env, bool any_module_count) {
   auto policy = std::make_unique<PolicyController>(dir, true, observation_size(env.observation));
+  if (any_module_count) return policy;
   const EnvSettings& trained = policy->settings().env;
   const int trained_modules = make_task(trained.task, trained.world.radius).size();
   const int modules = make_task(env.task, env.world.radius).size();
@@ -270,6 +338,12 @@ const std::atomic<bool>& stop_on_signal() {
 }
 
 void report_outcome(const AnalysisOutcome& outcome, const std::string& out, const std::string& name) {
+  if (outcome.worker) {
+    const ProcessGroup& group = ProcessGroup::world();
+    std::fprintf(stderr, "[rank %d/%d] share done; rank 0 writes the results into %s\n", group.rank(), group.size(),
+                 out.c_str());
+    return;
+  }
   if (!outcome.complete) {
     std::fprintf(stderr, "interrupted: finished runs and evaluations are kept in %s; rerun the same command to continue\n",
                  out.c_str());

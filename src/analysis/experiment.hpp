@@ -13,6 +13,7 @@
 
 #include "analysis/plot.hpp"
 #include "analysis/rollout.hpp"
+#include "env/module_change.hpp"
 #include "learn/learn_settings.hpp"
 #include "plan/plan_settings.hpp"
 
@@ -43,6 +44,13 @@ struct TestEpisodes {
   std::uint64_t seed = 1000;
 };
 
+/// Test episodes beyond the conditions a policy was trained in (the scale analysis); the
+/// default plays the task as it is.
+struct EpisodeVariant {
+  bool any_module_count = false;  ///< a policy may run on another number of modules than it was trained for
+  ModuleChange change;            ///< modules failing or joining mid-episode; none when change.modules == 0
+};
+
 /// The planner as an analysis' reference line.
 struct PlannerReference {
   bool enabled = true;
@@ -64,6 +72,7 @@ struct AnalysisOutcome {
   WorkCounts work;
   PlotStatus plot = PlotStatus::written;
   bool complete = false;  ///< false when stopped: finished work is kept, no results are written
+  bool worker = false;    ///< an MPI rank other than the root: its share is done, the root writes the results
 };
 
 /// The book-keeping of one analysis writing into one output folder.
@@ -72,6 +81,21 @@ class Experiment {
   /// `invocation` (the command and its options) goes into the manifest; `stop` interrupts
   /// training between iterations, and the analyses check it between units of work.
   Experiment(std::string out, std::string invocation, const std::atomic<bool>& stop, bool show_progress);
+
+  /// Under MPI with more than one rank: `work(k)` for this rank's items k of `items` (dealt
+  /// round-robin), then a wait for every rank. The analysis then goes on at the root alone,
+  /// as it would in one process, and finds every run and evaluation the ranks finished in
+  /// their files (the ranks share the output folder's file system), so its results are
+  /// those of one process. Alone, it does nothing and returns true. Returns false on the
+  /// other ranks, and everywhere when any rank was stopped (`work` returned false); throws
+  /// Error on every rank when a rank's work failed, naming that rank.
+  bool share(std::size_t items, const std::function<bool(std::size_t)>& work);
+
+  /// share() with nothing to share: under MPI the root alone goes on.
+  bool root_only() { return share(0, [](std::size_t) { return true; }); }
+
+  /// The outcome so far of an analysis that share() or `stop` ended early.
+  AnalysisOutcome unfinished() const;
 
   /// Makes `run` spend its budget: a finished run is reused, an interrupted one resumed from
   /// its checkpoint, a missing one trained. Throws Error when the folder holds a run with
@@ -96,14 +120,18 @@ class Experiment {
   /// Deterministic test episodes of the policy in run folder `policy` on `env`, cached in
   /// `file`. Throws Error when the policy was trained for another number of modules.
   std::vector<EpisodeMetrics> evaluate_policy(const std::string& policy, const EnvSettings& env,
-                                              const TestEpisodes& test, const std::string& file);
+                                              const TestEpisodes& test, const std::string& file,
+                                              const EpisodeVariant& variant = {});
   /// evaluate_policy for every run folder of `policies`, pooled into one summary; folder D's
   /// episodes are cached in <out>/evaluations/<D's name>-<label>.json.
   MetricsSummary evaluate_policies(const std::vector<std::string>& policies, const EnvSettings& env,
-                                   const TestEpisodes& test, const std::string& label);
+                                   const TestEpisodes& test, const std::string& label,
+                                   const EpisodeVariant& variant = {});
   /// The planner's test episodes on `env` (its first `planner.episodes`), pooled; cached in
-  /// <out>/evaluations/planner-<task>.json.
-  MetricsSummary evaluate_planner(const PlannerReference& planner, const EnvSettings& env, std::uint64_t seed);
+  /// <out>/evaluations/planner-<task>-n<modules>[-<change>].json. With a module change the
+  /// planner plans again from the state the change leaves.
+  MetricsSummary evaluate_planner(const PlannerReference& planner, const EnvSettings& env, std::uint64_t seed,
+                                  const EpisodeVariant& variant = {});
 
   /// Writes `<out>/<name>.csv`, then the figure `<out>/<name>.{gp,png,svg}`, then
   /// `<out>/manifest.json`: `details` plus the invocation, the runs used, the work counts,
@@ -114,7 +142,7 @@ class Experiment {
   /// A line on stderr saying what the analysis is doing (when showing progress).
   void note(const std::string& line) const;
 
-  bool stopped() const { return stop_.load(); }
+  bool stopped() const { return halted_ || stop_.load(); }
   bool show_progress() const { return show_progress_; }
   const std::string& out() const { return out_; }
   const WorkCounts& counts() const { return counts_; }
@@ -128,11 +156,26 @@ class Experiment {
   bool show_progress_;
   WorkCounts counts_;
   nlohmann::json runs_ = nlohmann::json::array();
+  nlohmann::json ranks_ = nlohmann::json::array();  ///< each rank's shared work, for the manifest
+  bool halted_ = false;                             ///< a rank was stopped during share()
 };
 
+/// An analysis' result when share() or a stop ended it early: the outcome, no numbers.
+template <class Result>
+Result ended_early(const Experiment& ex) {
+  Result result;
+  static_cast<AnalysisOutcome&>(result) = ex.unfinished();
+  return result;
+}
+
 /// The policy in run folder `dir` for deterministic tests on `env`; throws Error when it
-/// does not fit: another observation size or another number of modules.
-std::unique_ptr<PolicyController> load_policy(const std::string& dir, const EnvSettings& env);
+/// does not fit: another observation size, or another number of modules unless
+/// `any_module_count`.
+std::unique_ptr<PolicyController> load_policy(const std::string& dir, const EnvSettings& env,
+                                              bool any_module_count = false);
+
+/// "remove4-at100", "add4-at100": a module change in file names and tables; "" for none.
+std::string change_label(const ModuleChange& change);
 
 /// What identifies a trained policy in a cache key: its run seed, iteration, agent-steps
 /// and training settings.

@@ -61,6 +61,7 @@ GeneralizeResult run_generalize(const GeneralizeOptions& o, const std::atomic<bo
   check_module_counts(o);
   Experiment ex(o.out, o.invocation, stop, show_progress);
   GeneralizeResult result;
+  if (!ex.root_only()) return ended_early<GeneralizeResult>(ex);  // under MPI the root does all of it
   const std::string train_name = make_task(o.train.task, o.train.world.radius).name;
   std::vector<std::pair<std::string, EnvSettings>> tasks = {{train_name, o.train}};
   for (const EnvSettings& test : o.tests) {

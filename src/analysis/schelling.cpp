@@ -96,14 +96,11 @@ RoleDraw draw_roles(int modules, int cooperators, bool focal_cooperates, std::ui
     throw Error(std::to_string(cooperators) + " cooperators do not fit among the " + std::to_string(modules - 1) +
                 " modules beside the focal one");
   }
-  // A portable Fisher-Yates shuffle: the first module is the focal one, the next k cooperate.
+  // After a shuffle the first module is the focal one and the next k cooperate.
   Rng rng(mix_seed(seed ^ 0x5c4e11ULL));
   std::vector<int> order(static_cast<std::size_t>(modules));
   std::iota(order.begin(), order.end(), 0);
-  for (int i = modules - 1; i > 0; --i) {
-    const int j = std::min(i, static_cast<int>(uniform(rng, 0, i + 1)));
-    std::swap(order[static_cast<std::size_t>(i)], order[static_cast<std::size_t>(j)]);
-  }
+  shuffle(order, rng);
   RoleDraw roles{order[0], std::vector<bool>(static_cast<std::size_t>(modules), false)};
   roles.cooperates[static_cast<std::size_t>(roles.focal)] = focal_cooperates;
   for (int c = 1; c <= cooperators; ++c) roles.cooperates[static_cast<std::size_t>(order[static_cast<std::size_t>(c)])] = true;
@@ -146,17 +143,21 @@ SchellingResult run_schelling(const SchellingOptions& o, const std::atomic<bool>
   auto task = std::make_shared<const Task>(make_task(env_settings.task, env_settings.world.radius));
   Env env(task, env_settings);
   nlohmann::json policies;
+  const std::string runs = (fs::path(o.out) / "runs").string();
+  const RunRequest cooperate = fixed_alpha_run(o.base, 1, runs, o.seed), defect = fixed_alpha_run(o.base, -1, runs, o.seed);
+  // Under MPI the two trainings are shared; policies taken --from leave the ranks nothing to share.
+  if (!ex.share(o.from.empty() ? 2 : 0, [&](std::size_t k) { return ex.ensure_trained(k == 0 ? cooperate : defect); })) {
+    return ended_early<SchellingResult>(ex);
+  }
   // Trains or finds the two policies, then plays k = 0..N-1; false when stopped.
   const auto collect = [&] {
     std::string cooperator, defector;
     if (o.from.empty()) {
-      const std::string runs = (fs::path(o.out) / "runs").string();
-      const RunRequest c = fixed_alpha_run(o.base, 1, runs, o.seed), d = fixed_alpha_run(o.base, -1, runs, o.seed);
-      for (const RunRequest* run : {&c, &d}) {
+      for (const RunRequest* run : {&cooperate, &defect}) {
         if (ex.stopped() || !ex.ensure_trained(*run)) return false;
       }
-      cooperator = c.dir;
-      defector = d.dir;
+      cooperator = cooperate.dir;
+      defector = defect.dir;
     } else {
       cooperator = policy_dir(o.from, fixed_alpha_method(1), task->name, o.seed);
       defector = policy_dir(o.from, fixed_alpha_method(-1), task->name, o.seed);

@@ -59,23 +59,34 @@ SweepResult run_sweep_alpha(const SweepOptions& o, const std::atomic<bool>& stop
   SweepResult result;
   nlohmann::json points = nlohmann::json::array();
   const std::size_t total = o.alphas.size() * o.seeds.size();
-  // Trains and evaluates run after run; false when stopped.
+  // Run k of the grid, alpha-major.
+  const auto run_at = [&](std::size_t k) {
+    return fixed_alpha_run(o.base, o.alphas[k / o.seeds.size()], runs, o.seeds[k % o.seeds.size()]);
+  };
+  // Trains (or reuses, or resumes) run k and evaluates it; nullopt when stopped.
+  const auto train_and_test = [&](std::size_t k) -> std::optional<std::vector<EpisodeMetrics>> {
+    const RunRequest run = run_at(k);
+    ex.note("sweep-alpha: run " + std::to_string(k + 1) + "/" + std::to_string(total) + " " + run.dir);
+    if (ex.stopped() || !ex.ensure_trained(run)) return std::nullopt;
+    return ex.evaluate_policy(run.dir, o.base.env, o.test, run.dir + "/evaluation.json");
+  };
+  if (!ex.share(total, [&](std::size_t k) { return train_and_test(k).has_value(); })) {
+    return ended_early<SweepResult>(ex);
+  }
+  // Every run in grid order; false when stopped.
   const auto collect = [&] {
-    std::size_t done = 0;
-    for (const double alpha : o.alphas) {
+    for (std::size_t a = 0; a < o.alphas.size(); ++a) {
       std::vector<EpisodeMetrics> episodes;
       std::vector<std::string> dirs;
-      for (const std::uint64_t seed : o.seeds) {
-        if (ex.stopped()) return false;
-        const RunRequest run = fixed_alpha_run(o.base, alpha, runs, seed);
-        ex.note("sweep-alpha: run " + std::to_string(++done) + "/" + std::to_string(total) + " " + run.dir);
-        if (!ex.ensure_trained(run)) return false;
-        const auto m = ex.evaluate_policy(run.dir, o.base.env, o.test, run.dir + "/evaluation.json");
-        episodes.insert(episodes.end(), m.begin(), m.end());
-        dirs.push_back(run.dir);
+      for (std::size_t s = 0; s < o.seeds.size(); ++s) {
+        const std::size_t k = a * o.seeds.size() + s;
+        const auto m = train_and_test(k);
+        if (!m) return false;
+        episodes.insert(episodes.end(), m->begin(), m->end());
+        dirs.push_back(run_at(k).dir);
       }
-      result.points.push_back({alpha, summarize(episodes, static_cast<int>(o.seeds.size()))});
-      points.push_back({{"alpha", alpha}, {"runs", dirs}, {"summary", summary_to_json(result.points.back().summary)}});
+      result.points.push_back({o.alphas[a], summarize(episodes, static_cast<int>(o.seeds.size()))});
+      points.push_back({{"alpha", o.alphas[a]}, {"runs", dirs}, {"summary", summary_to_json(result.points.back().summary)}});
     }
     return true;
   };

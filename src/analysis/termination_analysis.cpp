@@ -62,6 +62,7 @@ TerminationResult run_termination(const TerminationOptions& o, const std::atomic
   check_steps(o.fixed_steps);
   Experiment ex(o.out, o.invocation, stop, show_progress);
   TerminationResult result;
+  if (!ex.root_only()) return ended_early<TerminationResult>(ex);  // under MPI the root does all of it
   std::vector<std::string> policies;
   // Finds or trains the policies, then evaluates point after point; false when stopped.
   const auto collect = [&] {

@@ -1,6 +1,7 @@
 #pragma once
 #include <cstdint>
 #include <random>
+#include <span>
 
 namespace ffr {
 
@@ -28,5 +29,8 @@ inline double uniform(Rng& rng, double lo, double hi) {
 
 /// Standard normal by Box-Muller on uniform(), portable for the same reason.
 double standard_normal(Rng& rng);
+
+/// Fisher-Yates shuffle on uniform(), portable for the same reason (std::shuffle is not).
+void shuffle(std::span<int> items, Rng& rng);
 
 }  // namespace ffr

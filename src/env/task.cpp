@@ -59,6 +59,11 @@ std::span<const NamedTask> named_tasks() { return kNamedTasks; }
 
 Task make_task(std::string name, Configuration start, Configuration target, bool center_target) {
   check_valid("start", start);
+  if (center_target) target.translate(start.centroid() - target.centroid());
+  return make_task_from_state(std::move(name), std::move(start), std::move(target));
+}
+
+Task make_task_from_state(std::string name, Configuration start, Configuration target) {
   check_valid("target", target);
   if (start.size() != target.size()) {
     throw Error(describe("start", start) + " has " + std::to_string(start.size()) + " modules but " +
@@ -68,8 +73,6 @@ Task make_task(std::string name, Configuration start, Configuration target, bool
     throw Error(describe("start", start) + " has module radius " + std::to_string(start.radius) + " but " +
                 describe("target", target) + " has " + std::to_string(target.radius));
   }
-  if (center_target) target.translate(start.centroid() - target.centroid());
-
   Task task;
   task.name = std::move(name);
   task.slot_of_module = solve_assignment(squared_distance_costs(start.positions, target.positions));

@@ -35,6 +35,10 @@ std::span<const NamedTask> named_tasks();
 /// Builds a task from two configurations of equal size; throws Error on a size mismatch.
 Task make_task(std::string name, Configuration start, Configuration target, bool center_target);
 
+/// A task that starts from the state of a running episode, which may be disconnected (so
+/// only the target is checked), towards `target` placed as it is.
+Task make_task_from_state(std::string name, Configuration start, Configuration target);
+
 /// The task that TaskSettings describe (a named task, or custom start/target shapes).
 Task make_task(const TaskSettings& settings, double radius);
 

@@ -21,7 +21,13 @@ class Appo final : public Method {
 
   void begin_episode(std::span<float> coordination, std::span<float> noise, Rng&) override {
     const torch::Tensor a = alpha().detach().contiguous();
-    for (std::size_t i = 0; i < coordination.size(); ++i) coordination[i] = a[static_cast<long>(i)].item<float>();
+    // With another module count than in training (the scale analysis) there is no
+    // personal alpha to give, so every module takes the population's mean.
+    if (static_cast<long>(coordination.size()) != a.numel()) {
+      std::fill(coordination.begin(), coordination.end(), a.mean().item<float>());
+    } else {
+      for (std::size_t i = 0; i < coordination.size(); ++i) coordination[i] = a[static_cast<long>(i)].item<float>();
+    }
     std::fill(noise.begin(), noise.end(), 0.0f);
   }
 

@@ -16,9 +16,9 @@
 
 namespace ffr {
 
-void configure_threads(int torch_threads) {
+void configure_threads(int torch_threads, int blas_threads) {
   using SetThreads = void (*)(int);
-  if (auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) set(1);
+  if (auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) set(blas_threads);
   torch::set_num_threads(torch_threads);
 }
 

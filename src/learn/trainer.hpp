@@ -75,8 +75,9 @@ class Trainer {
 /// Size of the critics' input for a method: o, or [o; mean o_j; mean a_j] for MFPPO.
 int critic_input_size(const Method& method, int observation_size);
 
-/// Limits OpenBLAS to one thread (found at run time, so nothing links against it) and
-/// gives libtorch `torch_threads` intra-op threads. docs/benchmarks.md measures why.
-void configure_threads(int torch_threads);
+/// Gives OpenBLAS `blas_threads` threads (found at run time, so nothing links against it;
+/// training keeps it at one) and libtorch `torch_threads` intra-op threads.
+/// docs/benchmarks.md measures why.
+void configure_threads(int torch_threads, int blas_threads = 1);
 
 }  // namespace ffr

@@ -1,0 +1,90 @@
+// The scale-out (docs/analysis.md): `mpirun -np 2 ffr sweep-alpha ...` on loopback shares
+// the runs between the ranks and writes the same CSV as one process.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "shell.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+using ffr::test::Outcome;
+using ffr::test::shell;
+
+std::string read_text(const fs::path& file) {
+  std::ifstream in(file);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// A tiny sweep: 6 modules, 40-step episodes, three alphas of one 600-step run each.
+std::string tiny_sweep(const fs::path& out) {
+  return std::string(FFR_BINARY) +
+         " sweep-alpha --task r2t --modules 6 --set episode.t_max=40 --set learn.worlds=2 --set learn.env_threads=1"
+         " --set learn.hidden=16 --steps 600 --alphas -1,0,1 --seeds 1 --episodes 2 --no-planner --out " +
+         out.string();
+}
+
+/// Two ranks on this machine: shared memory and loopback only, as root in containers too.
+/// Leak checking is off in the ranks: Open MPI keeps its own allocations until exit.
+std::string mpirun(int ranks) {
+  return "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 "
+         "ASAN_OPTIONS=detect_leaks=0 " +
+         std::string(FFR_MPIEXEC) + " --mca btl self,vader,tcp --mca btl_tcp_if_include lo --mca oob_tcp_if_include lo -np " +
+         std::to_string(ranks) + " ";
+}
+
+TEST(Mpi, TwoRanksShareTheSweepAndWriteTheSerialCsv) {
+  if (std::string(FFR_MPIEXEC).empty()) GTEST_SKIP() << "built without MPI";
+  const fs::path dir = fs::temp_directory_path() / ("ffr_mpi_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const Outcome serial = shell(tiny_sweep(dir / "serial"));
+  ASSERT_EQ(serial.status, 0) << serial.output;
+  const Outcome parallel = shell(mpirun(2) + tiny_sweep(dir / "parallel"));
+  ASSERT_EQ(parallel.status, 0) << parallel.output;
+  EXPECT_THAT(parallel.output, HasSubstr("[rank 1/2] share done"));
+  EXPECT_EQ(read_text(dir / "parallel" / "sweep.csv"), read_text(dir / "serial" / "sweep.csv"));
+
+  // Rank 0 trained alphas -1 and 1 (items 0 and 2), rank 1 alpha 0; the root then reused all.
+  const nlohmann::json manifest = nlohmann::json::parse(read_text(dir / "parallel" / "manifest.json"));
+  ASSERT_EQ(manifest.at("ranks").size(), 2u) << manifest.dump(2);
+  EXPECT_EQ(manifest["ranks"][0]["work"]["trained"], 2);
+  EXPECT_EQ(manifest["ranks"][1]["work"]["trained"], 1);
+  EXPECT_EQ(manifest["work"]["trained"], 0);
+  EXPECT_EQ(manifest["work"]["reused"], 3);
+  EXPECT_EQ(manifest["work"]["evaluations_reused"], 3);
+
+  // A rerun under MPI finds everything finished.
+  const Outcome again = shell(mpirun(2) + tiny_sweep(dir / "parallel"));
+  ASSERT_EQ(again.status, 0) << again.output;
+  EXPECT_EQ(read_text(dir / "parallel" / "sweep.csv"), read_text(dir / "serial" / "sweep.csv"));
+  fs::remove_all(dir);
+}
+
+TEST(Mpi, ARankThatFailsStopsTheJobWithItsMessage) {
+  if (std::string(FFR_MPIEXEC).empty()) GTEST_SKIP() << "built without MPI";
+  const fs::path dir = fs::temp_directory_path() / ("ffr_mpi_fail_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  // Alpha 0's run folder (rank 1's item) holds a run with another seed: that rank fails.
+  const Outcome first = shell(tiny_sweep(dir / "a"));
+  ASSERT_EQ(first.status, 0) << first.output;
+  fs::create_directories(dir / "b" / "runs");
+  fs::copy(dir / "a" / "runs" / "fixed-alpha1-r2t-s1", dir / "b" / "runs" / "fixed-alpha0-r2t-s1");
+  const Outcome failed = shell(mpirun(2) + tiny_sweep(dir / "b"));
+  EXPECT_NE(failed.status, 0) << failed.output;
+  EXPECT_THAT(failed.output, HasSubstr("ffr: error: rank 1: run folder"));
+  EXPECT_THAT(failed.output, HasSubstr("fixed-alpha0-r2t-s1"));
+  fs::remove_all(dir);
+}
+
+}  // namespace
