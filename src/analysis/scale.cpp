@@ -68,7 +68,7 @@ PlotSpec scale_plot(const ScaleOptions& o, const ScaleResult& r) {
       PlotSeries series{(planner ? "planner " + o.planner.settings.planner.name : o.policy.method) + scenario_title(all[s]),
                         planner ? SeriesStyle::points : SeriesStyle::band,
                         {}, {}, {}, {},
-                        static_cast<int>(planner ? 4 + s : s)};
+                        static_cast<int>(s)};  // a scenario's colour for both controllers
       for (const ScaleRow& row : r.rows) {
         if (row.scenario != name || (row.controller != o.policy.method) != planner) continue;
         series.x.push_back(row.modules);
