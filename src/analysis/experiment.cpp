@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <sstream>
 
 #include "analysis/compare.hpp"
@@ -14,6 +15,7 @@
 #include "env/error.hpp"
 #include "env/file_io.hpp"
 #include "env/observation.hpp"
+#include "env/progress.hpp"
 #include "env/run_info.hpp"
 #include "learn/checkpoint.hpp"
 #include "learn/policy.hpp"
@@ -83,10 +85,14 @@ std::vector<EpisodeMetrics> play(std::shared_ptr<const Task> task, const EnvSett
     return run_rollout(task, env, controller, options, show_progress).metrics;
   }
   check_module_change(change, env, task->size());
+  std::optional<Progress> progress;
+  if (show_progress) progress.emplace("rollout " + change_label(change), episodes, "episodes");
   std::vector<EpisodeMetrics> metrics;
   for (int e = 0; e < episodes; ++e) {
     metrics.push_back(run_changed_episode(task, env, controller, episode_seed(seed, 0, e), change));
+    if (progress) progress->update(e + 1);
   }
+  if (progress) progress->finish(episodes);
   return metrics;
 }
 
