@@ -133,7 +133,7 @@ TEST(ModuleChange, GreedyControllerRecoversFromFailureAndJoining) {
   const double steady = env.metrics().congruence;
   for (const int k : {-3, 3}) {
     const EpisodeMetrics m = run_changed_episode(task, s, greedy, 11, {k, 30});
-    EXPECT_GT(m.congruence, steady - 20) << "change " << k << ": steady MC " << steady;
+    EXPECT_GT(m.congruence, steady - 10) << "change " << k << ": steady MC " << steady;
     EXPECT_GE(m.steps, 30);
   }
 }
