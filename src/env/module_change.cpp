@@ -12,6 +12,9 @@
 namespace ffr {
 namespace {
 
+// The shapes' range check below also keeps every module that takes part in the masks.
+static_assert(kMaxShapeModules <= kMaxModules);
+
 /// The target shape's name of a task whose target can be regenerated for any module count.
 std::string regenerable_target(const TaskSettings& settings) {
   if (settings.name == "custom") return is_builtin_shape(settings.target) ? settings.target : std::string();
@@ -51,11 +54,10 @@ void check_module_change(const ModuleChange& change, const EnvSettings& settings
   const int after = task_modules + change.modules;
   if (after < kMinShapeModules || after > kMaxShapeModules) {
     throw Error(std::string(change.modules < 0 ? "removing " : "adding ") + std::to_string(std::abs(change.modules)) +
-                " of " + std::to_string(task_modules) + " modules leaves " + std::to_string(after) +
-                ", outside the built-in shapes' " + std::to_string(kMinShapeModules) + " to " +
+                (change.modules < 0 ? " of " : " to ") + std::to_string(task_modules) + " modules leaves " +
+                std::to_string(after) + ", outside the built-in shapes' " + std::to_string(kMinShapeModules) + " to " +
                 std::to_string(kMaxShapeModules));
   }
-  if (change.modules > 0 && after > kMaxModules) throw Error("more than 64 modules would take part");
   if (regenerable_target(settings.task).empty()) {
     throw Error("task '" + settings.task.name + "' has a shape file as target, which has a fixed number of modules; "
                 "a module change needs a built-in target shape");
@@ -70,7 +72,7 @@ ChangedConfiguration apply_module_change(const Env& env, const ModuleChange& cha
   out.config.name = env.task().start.name;
   out.config.radius = env.task().start.radius;
   std::vector<int> index_after(n);
-  for (int i = 0; i < n; ++i) index_after[i] = i;
+  std::iota(index_after.begin(), index_after.end(), 0);
   if (change.modules < 0) {
     std::vector<int> order(index_after);
     shuffle(order, rng);
