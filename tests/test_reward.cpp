@@ -124,7 +124,7 @@ TEST(WriteRewards, MatchesHandComputation) {
   s.c_t = 0.1;
   std::vector<float> r(3), mf(3);
   const double global =
-      write_rewards(initial, after, target, initial, before, now, goals, neighbours(now, 3.0), s, r, mf);
+      write_rewards(initial, after, target, initial, before, now, goals, neighbours(now, 3.0), 0, s, r, mf);
 
   // Module 0: mismatch 1 -> 0, denominator 1: top = 1. geo = 1 (moved 1 towards x = 2).
   const double r0 = 2.0 * 1.0 + 0.5 * 1.0 - 0.1;
@@ -158,14 +158,14 @@ TEST(WriteRewards, MeanFieldIsZeroWithoutNeighbours) {
   const std::vector<Vec2> goals{{5.0, 0.0}, {20.0, 0.0}};
   RewardSettings s;  // defaults: c_p = 1, c_q = 1, c_t = 0.01
   std::vector<float> r(2), mf(2, 99.0f);
-  const double global = write_rewards(none, none, none, none, before, now, goals, neighbours(now, 3.0), s, r, mf);
+  const double global = write_rewards(none, none, none, none, before, now, goals, neighbours(now, 3.0), 0, s, r, mf);
   EXPECT_FLOAT_EQ(r[0], 0.5f - 0.01f);
   EXPECT_FLOAT_EQ(r[1], -0.01f);
   EXPECT_EQ(mf[0], 0.0f);
   EXPECT_EQ(mf[1], 0.0f);
   EXPECT_NEAR(global, (0.49 - 0.01) / 2.0, 1e-12);
   // With a larger sensing radius they see each other.
-  write_rewards(none, none, none, none, before, now, goals, neighbours(now, 10.0), s, r, mf);
+  write_rewards(none, none, none, none, before, now, goals, neighbours(now, 10.0), 0, s, r, mf);
   EXPECT_FLOAT_EQ(mf[0], -0.01f);
   EXPECT_FLOAT_EQ(mf[1], 0.49f);
 }
@@ -179,7 +179,7 @@ TEST(WriteRewards, AltruismFromWrittenRewards) {
   RewardSettings s;
   s.c_t = 0.0;
   std::vector<float> r(2), mf(2);
-  write_rewards(none, none, none, none, before, now, goals, neighbours(now, 3.0), s, r, mf);
+  write_rewards(none, none, none, none, before, now, goals, neighbours(now, 3.0), 0, s, r, mf);
   EXPECT_NEAR(r[0], 0.2, 1e-6);
   EXPECT_NEAR(r[1], 0.0, 1e-6);
   EXPECT_NEAR(altruism_reward(r[1], mf[1], 0.5), 0.1, 1e-6);

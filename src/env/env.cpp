@@ -82,7 +82,7 @@ void Env::reset(std::uint64_t seed) {
   step_ = 0;
   done_ = terminated_ = false;
   global_reward_ = 0;
-  causes_ = 0;
+  causes_ = step_causes_ = 0;
   events_.clear();
   initial_links_ = world_->links();
   termination_.reset(size());
@@ -114,6 +114,7 @@ void Env::step(std::span<const float> actions) {
     }
   }
   ++step_;
+  step_causes_ = 0;
   const LinkGraph links_before = world_->links();
   previous_positions_ = positions_;
   const ModuleMask stopped = termination_.terminated();
@@ -134,18 +135,22 @@ void Env::step(std::span<const float> actions) {
   for (const ConflictEvent& e : step_collisions_) log_conflict(e.kind, e.cause, e.other);
 
   if (faults.latch_break_force > 0) {
+    // Who struck which component is judged on the links as they were when struck.
+    const LinkGraph struck = world_->links();
     for (int i = 0; i < n; ++i) {
       if (world_->latch_force(i) <= faults.latch_break_force) continue;
       const LinkGraph before = world_->links();
       const int parent = world_->parent(i);
       world_->release(i);
-      if (is_disintegration(before, world_->links(), i)) log_conflict(ConflictKind::disintegration, i, parent);
+      if (is_disintegration(before, world_->links(), i)) {
+        log_conflict(ConflictKind::disintegration, impact_cause(struck, i), parent);
+      }
     }
   }
 
   sense();
   global_reward_ = write_rewards(links_before, links(), task_->target_links, initial_links_, previous_positions_,
-                                 positions_, task_->goal, neighbours_, settings_.reward, out_.rewards,
+                                 positions_, task_->goal, neighbours_, step_causes_, settings_.reward, out_.rewards,
                                  out_.mean_field_rewards);
   const ModuleMask complete = complete_modules(positions_, links(), *task_, settings_.episode.tau);
   completion_.update(step_, complete);
@@ -199,6 +204,18 @@ void Env::apply_link_action(int i, float command) {
 void Env::log_conflict(ConflictKind kind, int cause, int other) {
   events_.push_back({step_, kind, cause, other});
   causes_ |= module_bit(cause);
+  step_causes_ |= module_bit(cause);
+}
+
+int Env::impact_cause(const LinkGraph& struck, int broken) const {
+  // SPEC §1: the break is the hitter's doing when a collision of this step involved the
+  // component the broken latch held together (struck from outside, or one of its own
+  // members hitting); otherwise the latch simply gave way under its own module's pull.
+  const ModuleMask component = struck.component(broken);
+  for (const ConflictEvent& e : step_collisions_) {
+    if (component & (module_bit(e.other) | module_bit(e.cause))) return e.cause;
+  }
+  return broken;
 }
 
 void Env::sense() {

@@ -81,6 +81,8 @@ class Env {
  private:
   void apply_link_action(int i, float command);
   void log_conflict(ConflictKind kind, int cause, int other);
+  /// Who caused the break of `broken`'s latch, judged on the links of the step's collisions.
+  int impact_cause(const LinkGraph& struck, int broken) const;
   void sense();
   void record_frame();
   ModuleMask local_ok() const;
@@ -95,6 +97,7 @@ class Env {
   bool terminated_ = false;
   double global_reward_ = 0;
   ModuleMask causes_ = 0;
+  ModuleMask step_causes_ = 0;  ///< modules that caused a conflict in the current step
   LinkGraph initial_links_;
   DistributedTermination termination_;
   CompletionTracker completion_;

@@ -20,12 +20,13 @@ double geometric_reward(const Vec2& before, const Vec2& after, const Vec2& goal)
 void neighbour_masks(std::span<const Vec2> positions, double radius, std::span<ModuleMask> out);
 
 /// Writes the individual rewards (1) and mean-field rewards (5) of all modules and
-/// returns the global reward R^G. `neighbours` are the neighbourhoods after the step.
+/// returns the global reward R^G. `neighbours` are the neighbourhoods after the step;
+/// `conflict_causes` the modules that caused a conflict in it, each charged c_c.
 double write_rewards(const LinkGraph& links_before, const LinkGraph& links_after,
                      const LinkGraph& target, const LinkGraph& initial,
                      std::span<const Vec2> positions_before, std::span<const Vec2> positions_after,
                      std::span<const Vec2> goals, std::span<const ModuleMask> neighbours,
-                     const RewardSettings& settings, std::span<float> rewards,
+                     ModuleMask conflict_causes, const RewardSettings& settings, std::span<float> rewards,
                      std::span<float> mean_field_rewards);
 
 /// Altruism reward (6): R^AS = R + alpha R^MF.

@@ -26,6 +26,7 @@ struct EnvSettingsFields {
     visit("world", "position_iterations", s.world.position_iterations);
     visit("world", "c_tol", s.world.c_tol);
     visit("world", "module_friction", s.world.module_friction);
+    visit("world", "restitution", s.world.restitution);
     visit("faults", "latch_break_force", s.faults.latch_break_force);
     visit("faults", "dead_motor_module", s.faults.dead_motor_module);
     visit("faults", "dead_motor_step", s.faults.dead_motor_step);
@@ -42,6 +43,7 @@ struct EnvSettingsFields {
     visit("reward", "c_p", s.reward.c_p);
     visit("reward", "c_q", s.reward.c_q);
     visit("reward", "c_t", s.reward.c_t);
+    visit("reward", "c_c", s.reward.c_c);
     visit("conflicts", "collision_speed", s.conflicts.collision_speed);
     visit("episode", "t_max", s.episode.t_max);
     visit("episode", "termination", s.episode.termination);
@@ -79,6 +81,7 @@ void validate(const EnvSettings& s) {
           "must be in [0, 100]", w.position_iterations);
   require_setting(w.c_tol > 0 && w.c_tol < w.radius, "world.c_tol", "must be in (0, radius)", w.c_tol);
   require_setting(w.module_friction >= 0, "world.module_friction", "must be >= 0", w.module_friction);
+  require_setting(w.restitution >= 0 && w.restitution <= 1, "world.restitution", "must be in [0, 1]", w.restitution);
   const auto& f = s.faults;
   require_setting(f.latch_break_force >= 0, "faults.latch_break_force", "must be >= 0 (0 = off)", f.latch_break_force);
   require_setting(f.dead_motor_module >= -1 && f.dead_motor_module < s.task.modules, "faults.dead_motor_module",
@@ -95,6 +98,8 @@ void validate(const EnvSettings& s) {
                                    std::pair{"reward.c_t", s.reward.c_t}}) {
     require_setting(std::isfinite(value), key, "must be finite", value);
   }
+  require_setting(s.reward.c_c >= 0 && std::isfinite(s.reward.c_c), "reward.c_c", "must be finite and >= 0 (0 = off)",
+                  s.reward.c_c);
   require_setting(s.conflicts.collision_speed > 0, "conflicts.collision_speed", "must be > 0", s.conflicts.collision_speed);
   require_setting(s.episode.t_max >= 1, "episode.t_max", "must be >= 1", s.episode.t_max);
   require_setting(s.episode.fixed_steps >= 1, "episode.fixed_steps", "must be >= 1", s.episode.fixed_steps);

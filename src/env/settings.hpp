@@ -21,11 +21,18 @@ struct WorldSettings {
   int position_iterations = 3;
   double c_tol = 0.05;           ///< touching: centre distance <= 2r + c_tol
   double module_friction = 0.0;  ///< Coulomb friction between module shells
+  /// Restitution e of module-module contacts (SPEC §1, a consequence of conflicts): 0 is a
+  /// dead stop, 1 a perfectly elastic bounce. Applied to contacts closing faster than
+  /// 0.1 v_max, so slow pushes stay resting contacts.
+  double restitution = 0.0;
 };
 
 /// Optional faults (SPEC §1), all off by default.
 struct FaultSettings {
-  double latch_break_force = 0.0;  ///< a latch breaks above this joint force; 0 = never
+  /// F_break (SPEC §1, impact): a latch breaks when its joint force exceeds this; 0 = never.
+  /// A break in the step of a collision with the broken latch's component is charged to
+  /// the module that hit (docs/formulas.md).
+  double latch_break_force = 0.0;
   int dead_motor_module = -1;      ///< module whose motor fails; -1 = none
   int dead_motor_step = 0;         ///< control step at which it fails
   double sensor_noise = 0.0;       ///< std. dev. of Gaussian noise on sensed positions
@@ -53,6 +60,8 @@ struct RewardSettings {
   double c_p = 1.0;
   double c_q = 1.0;
   double c_t = 0.01;
+  /// Conflict cost c_c (SPEC §1): R_i - c_c when module i caused a conflict in the step.
+  double c_c = 0.0;
 };
 
 /// Conflict detection (SPEC §5).

@@ -9,6 +9,10 @@
 namespace ffr {
 namespace {
 
+/// Contacts closing slower than this fraction of v_max do not bounce: modules that push
+/// each other slowly stay in resting contact instead of chattering.
+constexpr double kRestitutionSpeed = 0.1;
+
 int module_of(b2Fixture* fixture) {
   return static_cast<int>(fixture->GetBody()->GetUserData().pointer) - 1;
 }
@@ -58,7 +62,8 @@ World::World(const WorldSettings& settings, const Configuration& start)
   fixture.shape = &disk;
   fixture.density = static_cast<float>(settings.mass / (std::numbers::pi * settings.radius * settings.radius));
   fixture.friction = static_cast<float>(settings.module_friction);
-  fixture.restitution = 0.0f;
+  fixture.restitution = static_cast<float>(settings.restitution);
+  fixture.restitutionThreshold = static_cast<float>(kRestitutionSpeed * settings.v_max);
   bodies_.reserve(n);
   for (int i = 0; i < n; ++i) {
     b2BodyDef body;
@@ -74,6 +79,7 @@ World::World(const WorldSettings& settings, const Configuration& start)
   parents_.assign(n, kNoParent);
   motor_x_.assign(n, 0.0f);
   motor_y_.assign(n, 0.0f);
+  peak_latch_force_.assign(n, 0.0);
   for (int i = 0; i < n; ++i) {
     if (start.parents[i] >= 0) latch(i, start.parents[i]);
   }
@@ -119,6 +125,7 @@ void World::step(int step, double collision_speed, std::vector<ConflictEvent>& c
   listener_->arm(step, collision_speed, &collisions);
   const float h = static_cast<float>(settings_.dt / settings_.substeps);
   const float v_max = static_cast<float>(settings_.v_max);
+  std::fill(peak_latch_force_.begin(), peak_latch_force_.end(), 0.0);
   for (int k = 0; k < settings_.substeps; ++k) {
     for (int i = 0; i < size(); ++i) bodies_[i]->ApplyForceToCenter(b2Vec2(motor_x_[i], motor_y_[i]), false);
     world_->Step(h, settings_.velocity_iterations, settings_.position_iterations);
@@ -126,6 +133,10 @@ void World::step(int step, double collision_speed, std::vector<ConflictEvent>& c
       const b2Vec2 v = body->GetLinearVelocity();
       const float speed = v.Length();
       if (speed > v_max) body->SetLinearVelocity((v_max / speed) * v);
+    }
+    for (int i = 0; i < size(); ++i) {
+      if (latches_[i] == nullptr) continue;
+      peak_latch_force_[i] = std::max(peak_latch_force_[i], static_cast<double>(latches_[i]->GetReactionForce(1.0f / h).Length()));
     }
   }
   listener_->arm(step, collision_speed, nullptr);
@@ -145,10 +156,5 @@ bool World::touching(int i, int j) const {
   return (position(i) - position(j)).norm() <= 2.0 * settings_.radius + settings_.c_tol;
 }
 
-double World::latch_force(int i) const {
-  if (latches_[i] == nullptr) return 0.0;
-  const double inv_h = settings_.substeps / settings_.dt;
-  return latches_[i]->GetReactionForce(static_cast<float>(inv_h)).Length();
-}
 
 }  // namespace ffr

@@ -45,8 +45,9 @@ class World {
   const LinkGraph& links() const { return links_; }
   /// Centre distance <= 2r + c_tol.
   bool touching(int i, int j) const;
-  /// Magnitude of the force i's latch joint exerted in the last substep (0 when free).
-  double latch_force(int i) const;
+  /// The largest force i's latch joint exerted in any substep of the last control step (0
+  /// when free): an impact loads a joint for one substep only.
+  double latch_force(int i) const { return latches_[i] == nullptr ? 0.0 : peak_latch_force_[i]; }
 
   /// The raw Box2D world, for benchmarks that compare against it.
   b2World& box2d() { return *world_; }
@@ -60,6 +61,7 @@ class World {
   std::vector<b2Joint*> latches_;  ///< child's joint, nullptr when free
   std::vector<int> parents_;
   std::vector<float> motor_x_, motor_y_;
+  std::vector<double> peak_latch_force_;
   LinkGraph links_;
 };
 
