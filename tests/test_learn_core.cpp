@@ -104,10 +104,14 @@ SampleBatch constructed_batch(int samples, int obs) {
   return b;
 }
 
-torch::Tensor alpha_after_update(const std::string& estimator, SampleBatch batch, int modules = 2) {
+/// APPO's alpha after `iterations` updates on `batch`, each with the stored log-probs of
+/// the actor as it then is (so the batch is always the behaviour policy's own).
+torch::Tensor alpha_after_update(const std::string& estimator, SampleBatch batch, int modules = 2,
+                                 int iterations = 1, double meta_lr = LearnSettings{}.meta_lr) {
   LearnSettings s;
   s.algo = "appo";
   s.meta_estimator = estimator;
+  s.meta_lr = meta_lr;
   s.hidden = 16;
   s.epochs = 1;
   s.meta_epochs = 1;
@@ -115,14 +119,15 @@ torch::Tensor alpha_after_update(const std::string& estimator, SampleBatch batch
   auto method = make_method(s, modules);
   torch::manual_seed(1);
   PpoLearner learner(s, *method, static_cast<int>(batch.observations.size(1)), static_cast<int>(batch.observations.size(1)));
-  // Act as the behaviour policy: stored log-probs are the actor's own.
-  {
-    torch::NoGradGuard no_grad;
-    batch.log_probs = gaussian_log_prob(learner.actor()->mean(batch.observations), learner.actor()->log_std(),
-                                        batch.raw_actions);
-  }
   Rng rng(5);
-  learner.update(batch, rng);
+  for (int k = 0; k < iterations; ++k) {
+    {
+      torch::NoGradGuard no_grad;
+      batch.log_probs = gaussian_log_prob(learner.actor()->mean(batch.observations), learner.actor()->log_std(),
+                                          batch.raw_actions);
+    }
+    learner.update(batch, rng);
+  }
   return torch::tanh(method->coordination_parameters()[0]).detach();
 }
 
@@ -130,6 +135,15 @@ TEST(MetaStep, ExactEstimatorRaisesAlphaWhereItHelpsTheGlobalObjective) {
   const torch::Tensor alpha = alpha_after_update("exact", constructed_batch(512, 6));
   EXPECT_GT(alpha[0].item<double>(), 0.0);
   EXPECT_LT(alpha[1].item<double>(), 0.0);
+}
+
+TEST(MetaStep, DrivesAlphaPastHalfWhereHelpingPaysAndBelowMinusHalfWhereItHurts) {
+  // Module 0's neighbours gain exactly what the population gains (A^MF = A^G): helping
+  // them is what raises J_G. Module 1's neighbours gain what the population loses. The
+  // default estimator (auto: per-sample for APPO) must settle both within 40 iterations.
+  const torch::Tensor alpha = alpha_after_update("auto", constructed_batch(512, 6), 2, 40, 0.05);
+  EXPECT_GT(alpha[0].item<double>(), 0.5);
+  EXPECT_LT(alpha[1].item<double>(), -0.5);
 }
 
 TEST(MetaStep, EstimatorsAgreeInSignWithHomogeneousAlpha) {

@@ -39,11 +39,14 @@ class Appo final : public Method {
     return fixed_alpha_.defined() ? std::vector<torch::Tensor>{} : std::vector<torch::Tensor>{beta_};
   }
   int global_critic() const override { return 2; }
+  // The factorised estimator has expectation zero on the behaviour policy's own samples,
+  // so with it alpha does not move (SPEC §8.1).
+  bool per_sample_meta_gradient() const override { return true; }
 
   nlohmann::json stats() const override {
     const torch::Tensor a = alpha().detach();
     return {{"alpha_mean", a.mean().item<double>()}, {"alpha_min", a.min().item<double>()},
-            {"alpha_max", a.max().item<double>()}};
+            {"alpha_max", a.max().item<double>()}, {"alpha_abs_mean", a.abs().mean().item<double>()}};
   }
 
  private:

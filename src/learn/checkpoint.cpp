@@ -21,6 +21,7 @@ void write_checkpoint(const std::string& path, const CheckpointInfo& info, const
                                {"agent_steps", info.agent_steps},
                                {"elapsed", info.elapsed},
                                {"observation_size", info.observation_size},
+                               {"modules", info.modules},
                                {"settings", info.settings},
                                {"rng_state", info.rng_state},
                                {"history", info.history}};
@@ -56,6 +57,10 @@ CheckpointInfo read_checkpoint(const std::string& path, torch::serialize::InputA
   info.elapsed = meta["elapsed"].get<double>();
   info.observation_size = meta["observation_size"].get<int>();
   info.settings = meta["settings"];
+  // Checkpoints before the module count was stored: their task was a named one of
+  // task.modules modules.
+  info.modules = meta.contains("modules") ? meta["modules"].get<int>()
+                                          : info.settings["task"]["modules"].get<int>();
   info.rng_state = meta["rng_state"].get<std::string>();
   info.history = meta["history"].get<std::vector<nlohmann::json>>();
   return info;

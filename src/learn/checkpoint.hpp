@@ -18,6 +18,7 @@ struct CheckpointInfo {
   std::int64_t agent_steps = 0;
   double elapsed = 0;
   int observation_size = 0;
+  int modules = 0;          ///< the task's module count (the size of per-module parameters)
   nlohmann::json settings;  ///< the run's resolved settings
   std::string rng_state;    ///< the learner's generator
   std::vector<nlohmann::json> history;  ///< metrics rows so far

@@ -32,8 +32,11 @@ class Copo final : public Method {
   torch::Tensor policy_advantage(const AdvantageInputs& in) const override {
     const torch::Tensor mu = torch::tanh(mu_param_).clamp(-1 + 1e-6, 1 - 1e-6);
     const torch::Tensor sigma = torch::exp(log_sigma_.clamp(-20, 2));
-    // The meta step's z is not clipped (CoPO's reparameterisation); rollouts clip it.
-    const torch::Tensor psi = (mu + sigma * in.noise) * (std::numbers::pi / 2);
+    // The value is the clipped z the rollout's modules observed; the gradient is that of the
+    // unclipped reparameterisation z = mu + sigma eps, as in CoPO, so that the meta step
+    // still moves (mu, sigma) when a draw lies beyond [-1, 1].
+    const torch::Tensor z = mu + sigma * in.noise;
+    const torch::Tensor psi = (z + (z.clamp(-1, 1) - z).detach()) * (std::numbers::pi / 2);
     return torch::cos(psi) * in.advantages[0] + torch::sin(psi) * in.advantages[1];
   }
 

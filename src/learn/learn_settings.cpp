@@ -60,8 +60,8 @@ void validate(const LearnSettings& s) {
   if (std::find(algos.begin(), algos.end(), s.algo) == algos.end()) {
     throw Error("unknown algorithm '" + s.algo + "' (use appo, ippo1, ippo2, mfppo, copo or fixed-alpha)");
   }
-  if (s.meta_estimator != "copo" && s.meta_estimator != "exact") {
-    throw Error("setting 'learn.meta_estimator' = '" + s.meta_estimator + "' is unknown: use copo or exact");
+  if (s.meta_estimator != "auto" && s.meta_estimator != "copo" && s.meta_estimator != "exact") {
+    throw Error("setting 'learn.meta_estimator' = '" + s.meta_estimator + "' is unknown: use auto, copo or exact");
   }
   require(s.alpha >= -1 && s.alpha <= 1, "alpha", "must be in [-1, 1]", s.alpha);
   require(s.steps >= 1, "steps", "must be >= 1", static_cast<double>(s.steps));

@@ -38,7 +38,9 @@ struct LearnSettings {
   int minibatch = 2048;       ///< agent-steps per minibatch
   double meta_lr = 1e-4;
   int meta_epochs = 5;
-  std::string meta_estimator = "copo";  ///< copo (factorised) | exact (per-sample)
+  /// auto: the method's own (APPO exact, CoPO copo); copo: the factorised form; exact: the
+  /// per-sample form of eq. (9). SPEC §8.1.
+  std::string meta_estimator = "auto";
   double lcf_std_init = 0.1;  ///< CoPO's initial LCF standard deviation
   int checkpoint_every = 10;  ///< iterations
   /// Demonstrations (HDF5, docs/datasets.md) to clone before the first iteration; "" for none.

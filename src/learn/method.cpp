@@ -12,6 +12,16 @@ void Method::begin_episode(std::span<float> coordination, std::span<float> noise
   std::fill(noise.begin(), noise.end(), 0.0f);
 }
 
+float reward_for(RewardSignal signal, float own, float mean_field, float global, bool has_neighbours) {
+  switch (signal) {
+    case RewardSignal::own: return own;
+    case RewardSignal::mean_field: return mean_field;
+    case RewardSignal::mean_field_or_own: return has_neighbours ? mean_field : own;
+    case RewardSignal::global: return global;
+  }
+  return own;
+}
+
 std::unique_ptr<Method> make_method(const LearnSettings& s, int modules) {
   if (s.algo == "ippo1") return make_ippo1();
   if (s.algo == "ippo2") return make_ippo2();

@@ -52,9 +52,22 @@ class Method {
   virtual std::vector<torch::Tensor> coordination_parameters() { return {}; }
   /// The critic whose advantage the meta step ascends (the global one), or -1.
   virtual int global_critic() const { return -1; }
+  /// The meta step's estimator under learn.meta_estimator = auto: true for the per-sample
+  /// form of eq. (9), false for CoPO's factorised one (SPEC §8.1).
+  virtual bool per_sample_meta_gradient() const { return false; }
   /// Figures for the progress line and metrics.csv (alpha mean/min/max, LCF mean/std).
   virtual nlohmann::json stats() const { return nlohmann::json::object(); }
 };
+
+/// The reward a critic of `signal` learns from, for one module-step (SPEC §4, §8).
+float reward_for(RewardSignal signal, float own, float mean_field, float global, bool has_neighbours);
+
+/// Whether a module-step ends the module's return in GAE: the episode ended by its
+/// criterion, or the module terminated under the protocol. Truncation at T_max is not an
+/// ending: the value of the state after it is bootstrapped.
+inline bool ends_return(bool episode_done, bool truncated, bool module_stopped) {
+  return (episode_done && !truncated) || module_stopped;
+}
 
 /// The method of `settings.algo` for N modules; throws Error on an unknown name.
 std::unique_ptr<Method> make_method(const LearnSettings& settings, int modules);

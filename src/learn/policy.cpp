@@ -22,7 +22,7 @@ PolicyController::PolicyController(const std::string& path, bool deterministic, 
                 " but this task's settings give " + std::to_string(observation_size) +
                 " (observation.neighbours must match)");
   }
-  method_ = make_method(settings_.learn, settings_.env.task.modules);
+  method_ = make_method(settings_.learn, info_.modules);
   learner_ = std::make_unique<PpoLearner>(settings_.learn, *method_, info_.observation_size,
                                           critic_input_size(*method_, info_.observation_size));
   load_learner(file, archive, *learner_);

@@ -104,7 +104,10 @@ nlohmann::json PpoLearner::update(const SampleBatch& b, Rng& rng, const CloningT
   Actor old_actor(static_cast<int>(b.observations.size(1)), s_.hidden, s_.layers, initial_log_std(s_));
   copy_parameters(*actor_, *old_actor);
 
-  const auto parameters = network_parameters();
+  // Each network is clipped on its own (SPEC §8): a joint norm would shrink the actor's
+  // step in proportion to how many critics a method has.
+  std::vector<std::vector<torch::Tensor>> per_network = {actor_->parameters()};
+  for (const Mlp& c : critics_) per_network.push_back(c->parameters());
   double policy_loss_sum = 0, value_loss_sum = 0, kl_sum = 0, clipped_sum = 0;
   int minibatches = 0;
   for_each_minibatch(n, s_.minibatch, s_.epochs, rng, [&](const torch::Tensor& idx) {
@@ -131,7 +134,7 @@ nlohmann::json PpoLearner::update(const SampleBatch& b, Rng& rng, const CloningT
     }
     optimizer_->zero_grad();
     loss.backward();
-    torch::nn::utils::clip_grad_norm_(parameters, s_.max_grad_norm);
+    for (const auto& parameters : per_network) torch::nn::utils::clip_grad_norm_(parameters, s_.max_grad_norm);
     optimizer_->step();
     {
       torch::NoGradGuard no_grad;
@@ -163,7 +166,8 @@ nlohmann::json PpoLearner::meta_step(const SampleBatch& b, const Standardized& p
   const long n = b.size();
   const auto new_parameters = actor_->parameters();
   const auto old_parameters = old_actor->parameters();
-  const bool exact = s_.meta_estimator == "exact";
+  const bool exact =
+      s_.meta_estimator == "exact" || (s_.meta_estimator == "auto" && method_.per_sample_meta_gradient());
   double weight_sum = 0;
   int minibatches = 0;
   for_each_minibatch(n, s_.minibatch, s_.meta_epochs, rng, [&](const torch::Tensor& idx) {

@@ -45,7 +45,9 @@ struct Trainer::Buffers {
         reward_global(static_cast<std::size_t>(t) * a), neighbours(static_cast<std::size_t>(t + 1) * a),
         coordination(a), acting(a) {}
 
-  const std::vector<float>& rewards(RewardSignal r) const {
+  static constexpr RewardSignal kSignals[] = {RewardSignal::own, RewardSignal::mean_field,
+                                              RewardSignal::mean_field_or_own, RewardSignal::global};
+  std::vector<float>& rewards(RewardSignal r) {
     switch (r) {
       case RewardSignal::own: return reward_own;
       case RewardSignal::mean_field: return reward_mf;
@@ -252,18 +254,28 @@ void Trainer::collect(Buffers& buf, nlohmann::json& row) {
         if (!acting[k]) continue;
         const std::size_t at = static_cast<std::size_t>(t) * a + k;
         buf.valid[at] = 1.0f;
-        buf.reward_own[at] = r[k];
-        buf.reward_mf[at] = r_mf[k];
-        buf.reward_mf_or_own[at] = e.neighbours()[i] == 0 ? r[k] : r_mf[k];
-        buf.reward_global[at] = r_g[b];
+        for (const RewardSignal signal : Buffers::kSignals) {
+          buf.rewards(signal)[at] = reward_for(signal, r[k], r_mf[k], r_g[b], e.neighbours()[i] != 0);
+        }
         returns[k] += r[k];
         const bool module_stopped = (e.terminated_modules() & module_bit(i)) != 0;
-        // Truncation at T_max is not an ending: the bootstrap row T carries on.
-        buf.done[at] = (e.done() && !e.truncated()) || module_stopped ? 1.0f : 0.0f;
+        buf.done[at] = ends_return(e.done(), e.truncated(), module_stopped) ? 1.0f : 0.0f;
       }
     }
   }
   store_state(t);
+  if (method_->mean_field_critic_input()) {
+    // The bootstrap state's neighbours have not acted yet; their mean action there is the
+    // policy's mean action, so the critic sees an input like those it was trained on.
+    torch::NoGradGuard no_grad;
+    const torch::Tensor mean =
+        learner_->actor()
+            ->mean(torch::from_blob(buf.observations.data() + static_cast<std::ptrdiff_t>(t) * a * obs, {a, obs}))
+            .clamp(-1, 1)
+            .contiguous();
+    std::copy(mean.data_ptr<float>(), mean.data_ptr<float>() + mean.numel(),
+              buf.clipped.begin() + static_cast<std::ptrdiff_t>(t) * a * 3);
+  }
   // Critic inputs for every stored state; MFPPO's add the neighbourhood means.
   for (int s = 0; s <= t; ++s) {
     for (int k = 0; k < a; ++k) {
@@ -280,10 +292,8 @@ void Trainer::collect(Buffers& buf, nlohmann::json& row) {
         const int j = world_first + std::countr_zero(rest);
         const float* oj = buf.observations.data() + (static_cast<std::ptrdiff_t>(s) * a + j) * obs;
         for (int x = 0; x < obs; ++x) c[obs + x] += oj[x] / static_cast<float>(count);
-        if (s < t) {
-          const float* aj = buf.clipped.data() + (static_cast<std::ptrdiff_t>(s) * a + j) * 3;
-          for (int x = 0; x < 3; ++x) c[2 * obs + x] += aj[x] / static_cast<float>(count);
-        }
+        const float* aj = buf.clipped.data() + (static_cast<std::ptrdiff_t>(s) * a + j) * 3;
+        for (int x = 0; x < 3; ++x) c[2 * obs + x] += aj[x] / static_cast<float>(count);
       }
     }
   }
@@ -306,7 +316,7 @@ void Trainer::collect(Buffers& buf, nlohmann::json& row) {
 void Trainer::write_metrics() const {
   static const char* columns[] = {"iteration", "agent_steps", "wall_seconds", "samples", "steps", "mean_return",
                                   "MC", "AT", "CR", "policy_loss", "value_loss", "approx_kl", "clip_fraction",
-                                  "log_std", "meta_weight", "alpha_mean", "alpha_min", "alpha_max", "lcf_mean",
+                                  "log_std", "meta_weight", "alpha_mean", "alpha_min", "alpha_max", "alpha_abs_mean", "lcf_mean",
                                   "lcf_std", "bc_weight"};
   std::ostringstream csv;
   for (std::size_t c = 0; c < std::size(columns); ++c) csv << (c ? "," : "") << columns[c];
@@ -324,7 +334,7 @@ void Trainer::write_metrics() const {
 void Trainer::save_checkpoint() const {
   std::ostringstream rng;
   rng << rng_;
-  const CheckpointInfo info{seed_,       iteration_, agent_steps_, elapsed_, env_->observation_size(),
+  const CheckpointInfo info{seed_,       iteration_, agent_steps_, elapsed_, env_->observation_size(), task_->size(),
                             run_settings_to_json(settings_), rng.str(), history_};
   write_checkpoint(dir_ + "/checkpoint.pt", info, *learner_);
 }
