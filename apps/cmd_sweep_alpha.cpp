@@ -12,6 +12,7 @@ void add_sweep_alpha(CLI::App& app, Run& run) {
   static SweepOptions so;
   static int seeds = 3;
   static std::int64_t steps = 0;
+  static bool no_greedy = false;
   options.add_to(*sweep);
   ao.add_to(*sweep);
   sweep->add_option("--alphas", so.alphas, "Comma-separated alphas in [-1, 1]")
@@ -19,8 +20,8 @@ void add_sweep_alpha(CLI::App& app, Run& run) {
       ->capture_default_str();
   sweep->add_option("--seeds", seeds, "Runs per alpha, seeds 1..S")->check(CLI::Range(1, 1000))->capture_default_str();
   sweep->add_option("--steps", steps, "Budget of each run in agent-steps (default learn.steps)")->check(CLI::PositiveNumber);
-  sweep->add_option("--appo", so.appo, "Run folder of a learned APPO policy, drawn as a reference")
-      ->check(CLI::ExistingDirectory);
+  sweep->add_flag("--learned", so.learned, "Also train APPO with a learned alpha on the same seeds, as a reference row");
+  sweep->add_flag("--no-greedy", no_greedy, "Leave out the greedy controller's reference row");
   sweep->callback([&run, sweep] {
     run = [sweep] {
       SweepOptions o = so;
@@ -30,11 +31,12 @@ void add_sweep_alpha(CLI::App& app, Run& run) {
       o.seeds.clear();
       for (int s = 1; s <= seeds; ++s) o.seeds.push_back(static_cast<std::uint64_t>(s));
       o.test = ao.test;
+      o.greedy = !no_greedy;
       o.planner = ao.planner();
       o.out = ao.out_or("sweep", o.base.env.task.name);
       o.invocation = "ffr sweep-alpha\n" + sweep->config_to_str();
       const SweepResult result = run_sweep_alpha(o, stop_on_signal(), true);
-      if (result.complete) std::printf("%s", sweep_csv(result.points).c_str());
+      if (result.complete) std::printf("%s", sweep_csv(result).c_str());
       report_outcome(result, o.out, "sweep");
     };
   });

@@ -92,7 +92,7 @@ void expect_plot(const fs::path& stem) {
   }
 }
 
-const std::string kSweepHeader = "alpha,seeds,episodes,MC,MC_sem,AT,AT_sem,CR,CR_sem";
+const std::string kSweepHeader = "policy,alpha,abs_alpha,seeds,episodes,MC,MC_sem,AT,AT_sem,CR,CR_sem";
 
 SweepOptions tiny_sweep(const fs::path& out, std::vector<double> alphas) {
   SweepOptions o;
@@ -124,27 +124,37 @@ TEST(SweepAlpha, WritesCsvAndPlotWithReferencesThenReusesEverything) {
   const fs::path out = scratch("sweep");
   SweepOptions o = tiny_sweep(out, {-1, 0.5});
   o.seeds = {1, 2};
-  o.appo = tiny_policy(out / "learned", "appo");
+  o.learned = true;
   o.planner.enabled = true;
   o.planner.episodes = 1;
   const SweepResult first = run_sweep_alpha(o, never, false);
   ASSERT_TRUE(first.complete);
-  EXPECT_EQ(first.work.trained, 4);
-  EXPECT_EQ(first.work.evaluated, 6) << "four runs, the APPO reference and the planner";
-  ASSERT_TRUE(first.appo && first.planner);
-  EXPECT_EQ(first.planner->episodes, 1);
-  EXPECT_TRUE(std::isfinite(first.planner->congruence.mean));
+  EXPECT_EQ(first.work.trained, 6) << "four fixed-alpha runs and two of learned APPO";
+  EXPECT_EQ(first.work.evaluated, 8) << "six runs, greedy and the planner";
+  ASSERT_EQ(first.references.size(), 3u);
+  EXPECT_EQ(first.references[0].policy, "appo");
+  EXPECT_EQ(first.references[0].summary.seeds, 2);
+  ASSERT_TRUE(first.references[0].abs_alpha.has_value());
+  EXPECT_GT(*first.references[0].abs_alpha, 0.0) << "one meta step moved the learned alpha";
+  EXPECT_EQ(first.references[1].policy, "greedy");
+  EXPECT_EQ(first.references[1].summary.episodes, 3);
+  EXPECT_EQ(first.references[2].summary.episodes, 1);
+  EXPECT_TRUE(std::isfinite(first.references[2].summary.congruence.mean));
   const std::string csv = read_file((out / "sweep.csv").string());
-  expect_complete_csv(csv, kSweepHeader, 2);
-  EXPECT_TRUE(lines_of(csv)[1].starts_with("-1,2,6,")) << "alpha, seeds, episodes pooled over the seeds";
-  EXPECT_TRUE(lines_of(csv)[2].starts_with("0.5,2,6,"));
+  expect_complete_csv(csv, kSweepHeader, 5, 3);  // policy and the alpha columns, empty for greedy and planner
+  EXPECT_TRUE(lines_of(csv)[1].starts_with("fixed-alpha,-1,1,2,6,")) << "alpha, |alpha|, seeds, episodes pooled";
+  EXPECT_TRUE(lines_of(csv)[2].starts_with("fixed-alpha,0.5,0.5,2,6,"));
+  EXPECT_TRUE(lines_of(csv)[3].starts_with("appo,"));
+  EXPECT_TRUE(lines_of(csv)[4].starts_with("greedy,,,1,3,"));
+  EXPECT_TRUE(lines_of(csv)[5].starts_with("planner rrtstar,,,1,1,"));
   const nlohmann::json manifest = read_json((out / "manifest.json").string());
   EXPECT_EQ(manifest["analysis"], "sweep-alpha");
-  EXPECT_EQ(manifest["runs"].size(), 5u) << "four runs and the APPO reference";
+  EXPECT_EQ(manifest["runs"].size(), 6u);
   EXPECT_TRUE(manifest.contains("versions"));
-  EXPECT_EQ(manifest["planner"]["summary"]["episodes"], 1);
+  EXPECT_EQ(manifest["references"][2]["summary"]["episodes"], 1);
   const std::string script = read_file((out / "sweep.gp").string());
-  for (const char* line : {"'APPO (learned α) MC'", "'planner rrtstar CR'", "'MC (mean ± SEM)'", "filledcurves"}) {
+  for (const char* line : {"'APPO (learned α) MC'", "'greedy CR'", "'planner rrtstar CR'", "'MC (mean ± SEM)'",
+                           "filledcurves"}) {
     EXPECT_NE(script.find(line), std::string::npos) << line;
   }
 
@@ -152,9 +162,9 @@ TEST(SweepAlpha, WritesCsvAndPlotWithReferencesThenReusesEverything) {
   ASSERT_TRUE(fs::exists(checkpoint));
   const auto written = fs::last_write_time(checkpoint);
   const SweepResult second = run_sweep_alpha(o, never, false);
-  EXPECT_EQ(second.work.reused, 5);
+  EXPECT_EQ(second.work.reused, 6);
   EXPECT_EQ(second.work.trained + second.work.resumed + second.work.evaluated, 0);
-  EXPECT_EQ(second.work.evaluations_reused, 6);
+  EXPECT_EQ(second.work.evaluations_reused, 8);
   EXPECT_EQ(fs::last_write_time(checkpoint), written);
   EXPECT_EQ(read_file((out / "sweep.csv").string()), csv);
   expect_plot(out / "sweep");
@@ -183,7 +193,7 @@ TEST(SweepAlpha, InterruptedSweepContinuesToTheSameCsv) {
   ASSERT_TRUE(resumed.complete);
   EXPECT_EQ(resumed.work.reused, 1);
   EXPECT_EQ(resumed.work.resumed, 1);
-  EXPECT_EQ(resumed.work.evaluated, 2);
+  EXPECT_EQ(resumed.work.evaluated, 2) << "the lost evaluation and the resumed run's; greedy's is reused";
   EXPECT_EQ(read_file((parts / "sweep.csv").string()), read_file((whole / "sweep.csv").string()));
 }
 

@@ -96,6 +96,15 @@ std::vector<EpisodeMetrics> play(std::shared_ptr<const Task> task, const EnvSett
   return metrics;
 }
 
+/// The run of learn.algo = `algo` with `base`'s settings, in policy_dir(runs, name, ...).
+RunRequest named_run(const RunSettings& base, const std::string& algo, const std::string& name,
+                     const std::string& runs, std::uint64_t seed) {
+  RunRequest run{policy_dir(runs, name, base.env.task.name, seed), base, seed};
+  run.settings.learn.algo = algo;
+  validate(run.settings.learn);
+  return run;
+}
+
 /// What a variant adds to a cache key: nothing for the default, so older caches stay valid.
 void add_variant(nlohmann::json& key, const EpisodeVariant& variant) {
   if (variant.change.modules != 0) key["change"] = {{"modules", variant.change.modules}, {"at_step", variant.change.at_step}};
@@ -262,6 +271,21 @@ MetricsSummary Experiment::evaluate_planner(const PlannerReference& planner, con
                    1);
 }
 
+MetricsSummary Experiment::evaluate_controller(const std::string& name, const EnvSettings& env, const TestEpisodes& test) {
+  auto task = std::make_shared<const Task>(make_task(env.task, env.world.radius));
+  const nlohmann::json key = {{"controller", name}, {"env", env}, {"episodes", test.episodes}, {"seed", test.seed}};
+  const std::string file = (fs::path(out_) / "evaluations" /
+                            (file_stem(name + "-" + task->name + "-n" + std::to_string(task->size())) + ".json"))
+                               .string();
+  return summarize(metrics_from_json(cached(file, key, [&] {
+                     note("evaluating " + name + " on " + task->name + " (" + std::to_string(task->size()) +
+                          " modules, " + std::to_string(test.episodes) + " episodes)");
+                     const std::unique_ptr<Controller> controller = make_controller(name);
+                     return metrics_to_json(play(task, env, *controller, test.episodes, test.seed, {}, show_progress_));
+                   })),
+                   1);
+}
+
 PlotStatus Experiment::write_results(const std::string& name, const std::string& csv, const PlotSpec& plot,
                                      nlohmann::json details) const {
   const std::string stem = (fs::path(out_) / name).string();
@@ -304,7 +328,7 @@ std::unique_ptr<PolicyController> load_policy(const std::string& dir, const EnvS
   auto policy = std::make_unique<PolicyController>(dir, true, observation_size(env.observation));
   if (any_module_count) return policy;
   const EnvSettings& trained = policy->settings().env;
-  const int trained_modules = make_task(trained.task, trained.world.radius).size();
+  const int trained_modules = policy->info().modules;
   const int modules = make_task(env.task, env.world.radius).size();
   if (trained_modules != modules) {
     throw Error("policy '" + dir + "' was trained on task " + trained.task.name + " with " +
@@ -325,12 +349,19 @@ std::string fixed_alpha_method(double alpha) {
   return std::string("fixed-alpha") + text;
 }
 
+RunRequest method_run(const RunSettings& base, const std::string& method, const std::string& runs, std::uint64_t seed) {
+  return named_run(base, method, method, runs, seed);
+}
+
+nlohmann::json final_metrics_row(const std::string& dir) {
+  const CheckpointInfo info = read_info(dir);
+  return info.history.empty() ? nlohmann::json::object() : info.history.back();
+}
+
 RunRequest fixed_alpha_run(const RunSettings& base, double alpha, const std::string& runs, std::uint64_t seed) {
-  RunRequest run{policy_dir(runs, fixed_alpha_method(alpha), base.env.task.name, seed), base, seed};
-  run.settings.learn.algo = "fixed-alpha";
-  run.settings.learn.alpha = alpha;
-  validate(run.settings.learn);
-  return run;
+  RunSettings settings = base;
+  settings.learn.alpha = alpha;
+  return named_run(settings, "fixed-alpha", fixed_alpha_method(alpha), runs, seed);
 }
 
 const std::atomic<bool>& stop_on_signal() {

@@ -132,6 +132,9 @@ class Experiment {
   /// planner plans again from the state the change leaves.
   MetricsSummary evaluate_planner(const PlannerReference& planner, const EnvSettings& env, std::uint64_t seed,
                                   const EpisodeVariant& variant = {});
+  /// The test episodes of a scripted controller (make_controller's names) on `env`, pooled;
+  /// cached in <out>/evaluations/<name>-<task>-n<modules>.json.
+  MetricsSummary evaluate_controller(const std::string& name, const EnvSettings& env, const TestEpisodes& test);
 
   /// Writes `<out>/<name>.csv`, then the figure `<out>/<name>.{gp,png,svg}`, then
   /// `<out>/manifest.json`: `details` plus the invocation, the runs used, the work counts,
@@ -185,6 +188,10 @@ nlohmann::json policy_key(const PolicyController& policy);
 /// fixed-alpha run's folder name, so that the sweep's alpha = +1 and -1 runs serve the
 /// Schelling diagram too.
 std::string fixed_alpha_method(double alpha);
+/// The run of `method` (a learn.algo) with `base`'s settings and this seed, in policy_dir(runs, ...).
+RunRequest method_run(const RunSettings& base, const std::string& method, const std::string& runs, std::uint64_t seed);
+/// The last metrics row of the run in folder `dir` (its checkpoint's history); {} when empty.
+nlohmann::json final_metrics_row(const std::string& dir);
 /// The fixed-alpha run of `base` with this alpha and seed, in policy_dir(runs, ...).
 RunRequest fixed_alpha_run(const RunSettings& base, double alpha, const std::string& runs, std::uint64_t seed);
 

@@ -1,5 +1,6 @@
 #include "analysis/sweep_alpha.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <set>
 #include <sstream>
@@ -27,6 +28,10 @@ void add_references(PlotSpec& plot, const std::string& label, const MetricsSumma
   plot.references.push_back({label + " CR", s.conflict_rate.mean, 1, dash});
 }
 
+std::string reference_label(const SweepReference& r) {
+  return r.policy == "appo" ? "APPO (learned α)" : r.policy;
+}
+
 PlotSpec sweep_plot(const SweepOptions& o, const SweepResult& r, int modules) {
   PlotSpec plot;
   plot.title = "α sweep on " + o.base.env.task.name + " (N = " + std::to_string(modules) + ", " +
@@ -44,9 +49,16 @@ PlotSpec sweep_plot(const SweepOptions& o, const SweepResult& r, int modules) {
     cr.y_err.push_back(p.summary.conflict_rate.sem);
   }
   plot.series = {mc, cr};
-  if (r.appo) add_references(plot, "APPO (learned α)", *r.appo, 2);
-  if (r.planner) add_references(plot, "planner " + o.planner.settings.planner.name, *r.planner, 3);
+  int dash = 2;
+  for (const SweepReference& ref : r.references) add_references(plot, reference_label(ref), ref.summary, dash++);
   return plot;
+}
+
+nlohmann::json reference_json(const SweepReference& r) {
+  nlohmann::json j = {{"policy", r.policy}, {"summary", summary_to_json(r.summary)}};
+  if (r.alpha) j["alpha"] = *r.alpha;
+  if (r.abs_alpha) j["abs_alpha"] = *r.abs_alpha;
+  return j;
 }
 
 }  // namespace
@@ -58,9 +70,11 @@ SweepResult run_sweep_alpha(const SweepOptions& o, const std::atomic<bool>& stop
   const std::string runs = (fs::path(o.out) / "runs").string();
   SweepResult result;
   nlohmann::json points = nlohmann::json::array();
-  const std::size_t total = o.alphas.size() * o.seeds.size();
-  // Run k of the grid, alpha-major.
+  const std::size_t grid = o.alphas.size() * o.seeds.size();
+  const std::size_t total = grid + (o.learned ? o.seeds.size() : 0);
+  // Run k: the grid alpha-major, then learned APPO seed by seed.
   const auto run_at = [&](std::size_t k) {
+    if (k >= grid) return method_run(o.base, "appo", runs, o.seeds[k - grid]);
     return fixed_alpha_run(o.base, o.alphas[k / o.seeds.size()], runs, o.seeds[k % o.seeds.size()]);
   };
   // Trains (or reuses, or resumes) run k and evaluates it; nullopt when stopped.
@@ -73,32 +87,50 @@ SweepResult run_sweep_alpha(const SweepOptions& o, const std::atomic<bool>& stop
   if (!ex.share(total, [&](std::size_t k) { return train_and_test(k).has_value(); })) {
     return ended_early<SweepResult>(ex);
   }
+  // Runs [first, first + seeds) pooled; false when stopped.
+  const auto pooled = [&](std::size_t first, MetricsSummary& summary, std::vector<std::string>& dirs) {
+    std::vector<EpisodeMetrics> episodes;
+    for (std::size_t k = first; k < first + o.seeds.size(); ++k) {
+      const auto m = train_and_test(k);
+      if (!m) return false;
+      episodes.insert(episodes.end(), m->begin(), m->end());
+      dirs.push_back(run_at(k).dir);
+    }
+    summary = summarize(episodes, static_cast<int>(o.seeds.size()));
+    return true;
+  };
   // Every run in grid order; false when stopped.
   const auto collect = [&] {
     for (std::size_t a = 0; a < o.alphas.size(); ++a) {
-      std::vector<EpisodeMetrics> episodes;
+      SweepPoint point{o.alphas[a], {}};
       std::vector<std::string> dirs;
-      for (std::size_t s = 0; s < o.seeds.size(); ++s) {
-        const std::size_t k = a * o.seeds.size() + s;
-        const auto m = train_and_test(k);
-        if (!m) return false;
-        episodes.insert(episodes.end(), m->begin(), m->end());
-        dirs.push_back(run_at(k).dir);
-      }
-      result.points.push_back({o.alphas[a], summarize(episodes, static_cast<int>(o.seeds.size()))});
-      points.push_back({{"alpha", o.alphas[a]}, {"runs", dirs}, {"summary", summary_to_json(result.points.back().summary)}});
+      if (!pooled(a * o.seeds.size(), point.summary, dirs)) return false;
+      result.points.push_back(point);
+      points.push_back({{"alpha", point.alpha}, {"runs", dirs}, {"summary", summary_to_json(point.summary)}});
     }
+    if (!o.learned) return true;
+    SweepReference appo{"appo", {}, 0.0, 0.0};
+    std::vector<std::string> dirs;
+    if (!pooled(grid, appo.summary, dirs)) return false;
+    for (const std::string& dir : dirs) {
+      const nlohmann::json last = final_metrics_row(dir);
+      *appo.alpha += last.value("alpha_mean", 0.0) / static_cast<double>(dirs.size());
+      *appo.abs_alpha += last.value("alpha_abs_mean", 0.0) / static_cast<double>(dirs.size());
+    }
+    result.references.push_back(appo);
     return true;
   };
   const bool collected = collect();
   result.work = ex.counts();
   if (!collected) return result;
-  if (!o.appo.empty()) {
-    ex.use_policy(o.appo);
-    result.appo = ex.evaluate_policies({o.appo}, o.base.env, o.test, "reference");
+  if (o.greedy) result.references.push_back({"greedy", ex.evaluate_controller("greedy", o.base.env, o.test), {}, {}});
+  if (o.planner.enabled) {
+    result.references.push_back({"planner " + o.planner.settings.planner.name,
+                                 ex.evaluate_planner(o.planner, o.base.env, o.test.seed), {}, {}});
   }
-  if (o.planner.enabled) result.planner = ex.evaluate_planner(o.planner, o.base.env, o.test.seed);
   const int modules = make_task(o.base.env.task, o.base.env.world.radius).size();
+  nlohmann::json references = nlohmann::json::array();
+  for (const SweepReference& r : result.references) references.push_back(reference_json(r));
   const nlohmann::json details = {
       {"analysis", "sweep-alpha"},
       {"settings", run_settings_to_json(o.base)},
@@ -106,25 +138,31 @@ SweepResult run_sweep_alpha(const SweepOptions& o, const std::atomic<bool>& stop
       {"seeds", o.seeds},
       {"test", {{"episodes", o.test.episodes}, {"seed", o.test.seed}, {"deterministic", true}}},
       {"points", points},
-      {"appo", result.appo ? nlohmann::json{{"run", o.appo}, {"summary", summary_to_json(*result.appo)}} : nlohmann::json()},
-      {"planner", result.planner ? nlohmann::json{{"settings", o.planner.settings},
-                                                  {"episodes", o.planner.episodes},
-                                                  {"summary", summary_to_json(*result.planner)}}
-                                 : nlohmann::json()}};
-  result.plot = ex.write_results("sweep", sweep_csv(result.points), sweep_plot(o, result, modules), details);
+      {"references", references},
+      {"planner", o.planner.enabled ? nlohmann::json{{"settings", o.planner.settings}, {"episodes", o.planner.episodes}}
+                                    : nlohmann::json()}};
+  result.plot = ex.write_results("sweep", sweep_csv(result), sweep_plot(o, result, modules), details);
   result.work = ex.counts();
   result.complete = true;
   return result;
 }
 
-std::string sweep_csv(const std::vector<SweepPoint>& points) {
+std::string sweep_csv(const SweepResult& result) {
   std::ostringstream out;
-  out << "alpha,seeds,episodes,MC,MC_sem,AT,AT_sem,CR,CR_sem\n";
-  for (const SweepPoint& p : points) {
-    const MetricsSummary& s = p.summary;
-    out << p.alpha << ',' << s.seeds << ',' << s.episodes << ',' << csv_pair(s.congruence) << ','
-        << csv_pair(s.average_time) << ',' << csv_pair(s.conflict_rate) << '\n';
-  }
+  out << "policy,alpha,abs_alpha,seeds,episodes,MC,MC_sem,AT,AT_sem,CR,CR_sem\n";
+  const auto row = [&](const std::string& policy, const std::string& alpha, const std::string& abs_alpha,
+                       const MetricsSummary& s) {
+    out << policy << ',' << alpha << ',' << abs_alpha << ',' << s.seeds << ',' << s.episodes << ','
+        << csv_pair(s.congruence) << ',' << csv_pair(s.average_time) << ',' << csv_pair(s.conflict_rate) << '\n';
+  };
+  const auto number = [](const std::optional<double>& x) {
+    if (!x) return std::string();
+    std::ostringstream text;
+    text << *x;
+    return text.str();
+  };
+  for (const SweepPoint& p : result.points) row("fixed-alpha", number(p.alpha), number(std::abs(p.alpha)), p.summary);
+  for (const SweepReference& r : result.references) row(r.policy, number(r.alpha), number(r.abs_alpha), r.summary);
   return out.str();
 }
 

@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# The dilemma study (docs/results.md): for each consequence preset of data/configs/ and
+# each task, an alpha sweep over fixed alpha in {-1, -0.5, 0, 0.5, 1} with learned APPO,
+# greedy and the planner beside it, seeds 1..SEEDS, shared among RANKS MPI ranks. Finished
+# runs and evaluations are reused, so an interrupted study continues where it stopped.
+# Each cell's sweep.csv is copied to docs/data/study/<preset>-<task>-n<N>.csv as soon as
+# the cell is finished.
+#
+#   scripts/study.sh [PRESET ...]              (default: every preset in data/configs/)
+#   TASKS="r2t r2phi" MODULES=12 SEEDS=3 RANKS=2 scripts/study.sh impact paper
+#
+# Extra `ffr sweep-alpha` arguments can be given in SWEEP_ARGS.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+ffr=${FFR:-build/apps/ffr}
+out=${STUDY_OUT:-runs/study}
+tasks=${TASKS:-"r2t r2phi"}
+modules=${MODULES:-12}
+seeds=${SEEDS:-3}
+ranks=${RANKS:-2}
+alphas=${ALPHAS:--1,-0.5,0,0.5,1}
+read -r -a sweep_args <<<"${SWEEP_ARGS:-}"
+
+presets=("$@")
+if [[ ${#presets[@]} -eq 0 ]]; then
+  for file in data/configs/*.json; do
+    name=$(basename "$file" .json)
+    [[ $name == default ]] || presets+=("$name")
+  done
+fi
+
+[[ -x $ffr ]] || { echo "error: $ffr is not built (run scripts/build.sh)" >&2; exit 2; }
+for preset in "${presets[@]}"; do
+  [[ -f data/configs/$preset.json ]] || { echo "error: no preset data/configs/$preset.json" >&2; exit 2; }
+done
+
+launch=()
+if [[ $ranks -gt 1 ]]; then
+  # Shared memory and loopback only; root is allowed because containers run as root.
+  launch=(env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+          mpirun --mca btl self,vader,tcp --mca btl_tcp_if_include lo --mca oob_tcp_if_include lo -np "$ranks")
+fi
+
+mkdir -p docs/data/study
+for preset in "${presets[@]}"; do
+  for task in $tasks; do
+    cell="$preset-$task-n$modules"
+    start=$(date +%s)
+    # One environment thread per run: the ranks already keep the cores busy.
+    "${launch[@]}" "$ffr" sweep-alpha --config "data/configs/$preset.json" --task "$task" --modules "$modules" \
+      --alphas "$alphas" --seeds "$seeds" --learned --set learn.env_threads=1 --out "$out/$cell" "${sweep_args[@]}"
+    cp "$out/$cell/sweep.csv" "docs/data/study/$cell.csv"
+    echo "study: $cell done in $(( $(date +%s) - start )) s -> docs/data/study/$cell.csv"
+  done
+done
