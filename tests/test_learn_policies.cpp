@@ -7,6 +7,8 @@
 #include "analysis/rollout.hpp"
 #include "env/observation.hpp"
 #include "learn/policy.hpp"
+#include "learn/trainer.hpp"
+#include "scratch.hpp"
 
 namespace {
 
@@ -35,5 +37,28 @@ TEST_P(ShippedPolicy, LoadsAndReachesItsCongruence) {
 
 INSTANTIATE_TEST_SUITE_P(Tasks, ShippedPolicy,
                          ::testing::Values(Shipped{"r2t", 90.0}, Shipped{"r2a", 90.0}, Shipped{"r2phi", 60.0}));
+
+TEST(Policy, TrainedOnAShapeFileTaskLoadsWhateverTaskModulesSays) {
+  // task.modules is only the size of built-in shapes; these files have 12 modules each, so
+  // APPO's 12 personal alphas must be sized from the task, not from the setting.
+  RunSettings s;
+  s.env.task.name = "custom";
+  s.env.task.start = std::string(FFR_SOURCE_DIR) + "/data/shapes/rectangle_12.json";
+  s.env.task.target = std::string(FFR_SOURCE_DIR) + "/data/shapes/triangle_12.json";
+  s.env.task.modules = 6;
+  s.env.episode.t_max = 20;
+  s.learn.worlds = 1;
+  s.learn.env_threads = 1;
+  s.learn.hidden = 16;
+  const std::string dir = test::scratch_dir("policies", "shape_file").string();
+  Trainer trainer(s, 1, dir);
+  trainer.iterate();
+  trainer.save_checkpoint();
+  PolicyController policy(dir, true, observation_size(s.env.observation));
+  EXPECT_EQ(policy.info().modules, 12);
+  auto task = std::make_shared<const Task>(make_task(s.env.task, s.env.world.radius));
+  const RolloutResult r = run_rollout(task, s.env, policy, {.episodes = 1, .seed = 3, .record = false}, false);
+  EXPECT_EQ(r.metrics.size(), 1u);
+}
 
 }  // namespace
