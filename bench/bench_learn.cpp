@@ -13,11 +13,12 @@ namespace {
 
 using namespace ffr;
 
-RunSettings r2t12(const std::string& algo, int torch_threads) {
+RunSettings r2t12(const std::string& algo, int torch_threads, const std::string& meta_estimator = "auto") {
   RunSettings s;
   s.env.task.modules = 12;
   s.learn.algo = algo;
   s.learn.torch_threads = torch_threads;
+  s.learn.meta_estimator = meta_estimator;
   return s;
 }
 
@@ -29,8 +30,8 @@ std::string scratch() {
 
 /// Args: libtorch threads, OpenBLAS threads. One iteration = 16 worlds x 12 modules until
 /// their episodes end.
-void train_iteration(benchmark::State& state, const std::string& algo) {
-  Trainer trainer(r2t12(algo, static_cast<int>(state.range(0))), 1, scratch());
+void train_iteration(benchmark::State& state, const std::string& algo, const std::string& meta_estimator) {
+  Trainer trainer(r2t12(algo, static_cast<int>(state.range(0)), meta_estimator), 1, scratch());
   configure_threads(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   std::int64_t samples = 0;
   for (auto _ : state) {
@@ -73,9 +74,12 @@ void update(benchmark::State& state) {
 }  // namespace
 
 // {libtorch threads, OpenBLAS threads}
-BENCHMARK_CAPTURE(train_iteration, appo, std::string("appo"))
+// APPO's default meta estimator is the per-sample one; appo_factorised is CoPO's form.
+BENCHMARK_CAPTURE(train_iteration, appo, std::string("appo"), std::string("auto"))
     ->Args({1, 1})->Args({2, 1})->Args({1, 2})->Unit(benchmark::kSecond)->Iterations(3)->UseRealTime();
-BENCHMARK_CAPTURE(train_iteration, ippo1, std::string("ippo1"))
+BENCHMARK_CAPTURE(train_iteration, appo_factorised, std::string("appo"), std::string("copo"))
+    ->Args({1, 1})->Unit(benchmark::kSecond)->Iterations(3)->UseRealTime();
+BENCHMARK_CAPTURE(train_iteration, ippo1, std::string("ippo1"), std::string("auto"))
     ->Args({1, 1})->Unit(benchmark::kSecond)->Iterations(3)->UseRealTime();
 BENCHMARK(update)->Args({1, 1})->Args({2, 1})->Args({1, 2})->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
 

@@ -7,6 +7,7 @@
 
 #include "env/env.hpp"
 #include "env/error.hpp"
+#include "scripted_env.hpp"
 
 namespace {
 
@@ -26,15 +27,7 @@ std::shared_ptr<const Task> striker_task() {
 
 constexpr int kModules = 11, kStriker = 3;
 
-EnvSettings quiet() {
-  EnvSettings s;
-  s.task.jitter = 0;
-  s.task.modules = kModules;
-  s.episode.termination = "fixed";
-  s.episode.fixed_steps = 1000;
-  s.episode.t_max = 1000;
-  return s;
-}
+EnvSettings quiet() { return test::scripted_settings(kModules); }
 
 /// The striker lets go of its anchor (a leaf letting go: no conflict) in the first step
 /// and drives along the chain (+x) into module 0 at full speed; everyone else holds still.

@@ -5,6 +5,7 @@
 
 #include "env/env.hpp"
 #include "env/observation.hpp"
+#include "scripted_env.hpp"
 
 namespace {
 
@@ -19,15 +20,7 @@ std::shared_ptr<const Task> chain_task() {
   return std::make_shared<const Task>(make_task("chain", c, c, false));
 }
 
-EnvSettings quiet() {
-  EnvSettings s;
-  s.task.jitter = 0;
-  s.task.modules = 3;
-  s.episode.termination = "fixed";
-  s.episode.fixed_steps = 1000;
-  s.episode.t_max = 1000;
-  return s;
-}
+EnvSettings quiet() { return test::scripted_settings(3); }
 
 std::vector<float> drive_x(int n, std::initializer_list<int> modules, float link = 0.0f) {
   std::vector<float> a(3 * n, 0.0f);

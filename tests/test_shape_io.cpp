@@ -1,6 +1,5 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -15,23 +14,15 @@
 #include "env/shapes.hpp"
 
 namespace ffr {
+#include "scratch.hpp"
+
 namespace {
 
 using ::testing::HasSubstr;
 using nlohmann::json;
 
-class ShapeIo : public ::testing::Test {
+class ShapeIo : public test::ScratchFolder {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    folder_ = std::filesystem::temp_directory_path() /
-              ("ffr_test_shape_io_" + std::to_string(::getpid()) + "_" + info->name());
-    std::filesystem::create_directories(folder_);
-  }
-  void TearDown() override { std::filesystem::remove_all(folder_); }
-
-  std::string file(const std::string& name) const { return (folder_ / name).string(); }
-
   std::string write(const std::string& name, const std::string& text) const {
     write_file_atomic(file(name), text);
     return file(name);
@@ -48,8 +39,6 @@ class ShapeIo : public ::testing::Test {
     }
     return "";
   }
-
-  std::filesystem::path folder_;
 };
 
 // Two modules side by side, 1 latched to 0, and a third entry that the tests vary.

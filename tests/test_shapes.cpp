@@ -1,6 +1,5 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -13,6 +12,7 @@
 #include "env/graph.hpp"
 #include "env/shape_io.hpp"
 #include "env/shapes.hpp"
+#include "scratch.hpp"
 
 namespace ffr {
 namespace {
@@ -251,19 +251,7 @@ TEST(BuiltinShapes, BadRadiusIsAnError) {
   }
 }
 
-class ResolveShape : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    folder_ = std::filesystem::temp_directory_path() /
-              ("ffr_test_shapes_" + std::to_string(::getpid()) + "_" + info->name());
-    std::filesystem::create_directories(folder_);
-  }
-  void TearDown() override { std::filesystem::remove_all(folder_); }
-  std::string file(const std::string& name) const { return (folder_ / name).string(); }
-
-  std::filesystem::path folder_;
-};
+using ResolveShape = test::ScratchFolder;
 
 TEST_F(ResolveShape, BuiltinNameGivesTheBuiltinShape) {
   const Configuration resolved = resolve_shape("arrow", 17);

@@ -1,6 +1,5 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -12,6 +11,7 @@
 #include "env/shape_io.hpp"
 #include "env/shapes.hpp"
 #include "env/task.hpp"
+#include "scratch.hpp"
 
 namespace ffr {
 namespace {
@@ -218,19 +218,7 @@ TEST(MakeTask, BuiltinShapesFollowTheWorldRadius) {
   expect_consistent(task);
 }
 
-class CustomTaskFiles : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    folder_ = std::filesystem::temp_directory_path() /
-              ("ffr_test_task_" + std::to_string(::getpid()) + "_" + info->name());
-    std::filesystem::create_directories(folder_);
-  }
-  void TearDown() override { std::filesystem::remove_all(folder_); }
-  std::string file(const std::string& name) const { return (folder_ / name).string(); }
-
-  std::filesystem::path folder_;
-};
+using CustomTaskFiles = test::ScratchFolder;
 
 TEST_F(CustomTaskFiles, ShapeFilesAreLoadedAndChecked) {
   Configuration bent = make_builtin_shape("arrow", 12);

@@ -1,0 +1,18 @@
+#pragma once
+// Settings for tests that script every action of a small hand-built task: no start
+// jitter, and episodes that run until the test stops stepping (no termination criterion).
+#include "env/settings.hpp"
+
+namespace ffr::test {
+
+inline EnvSettings scripted_settings(int modules) {
+  EnvSettings s;
+  s.task.jitter = 0;
+  s.task.modules = modules;
+  s.episode.termination = "fixed";
+  s.episode.fixed_steps = 1000;
+  s.episode.t_max = 1000;
+  return s;
+}
+
+}  // namespace ffr::test
