@@ -1,0 +1,82 @@
+#!/usr/bin/env python3
+"""Markdown tables and the decision criteria of the dilemma study (docs/results.md).
+
+Reads the sweep CSVs that scripts/study.sh copies to docs/data/study/ and prints, per cell
+(preset, task, N), the grid with its references and the two criteria fixed before the grid
+ran: the issue's (two alphas differ by more than 2 SEM in MC or CR) and the dilemma's (the
+better of alpha = 0.5 and 1 beats alpha = 0 by more than 2 SEM in MC, or in CR).
+
+    scripts/study_report.py [CSV ...]        (default: docs/data/study/*.csv)
+"""
+import csv
+import glob
+import itertools
+import math
+import sys
+
+
+def read(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def value(row, metric):
+    return float(row[metric]), float(row[metric + "_sem"])
+
+
+def separation(a, b, metric):
+    """(b - a) in units of the combined SEM, and the difference itself."""
+    (ma, sa), (mb, sb) = value(a, metric), value(b, metric)
+    sem = math.hypot(sa, sb)
+    return (mb - ma) / sem if sem > 0 else math.inf * (mb - ma), mb - ma
+
+
+def cell_report(path):
+    rows = read(path)
+    grid = [r for r in rows if r["policy"] == "fixed-alpha"]
+    by_alpha = {float(r["alpha"]): r for r in grid}
+    name = path.rsplit("/", 1)[-1].removesuffix(".csv")
+    out = [f"#### {name}", "", "| policy | α | seeds × episodes | MC | AT (s) | CR |", "|---|---|---|---|---|---|"]
+    for r in rows:
+        alpha = f"{float(r['alpha']):.2f}" if r["alpha"] else "–"
+        label = r["policy"]
+        runs = f"{r['seeds']} × {int(r['episodes']) // int(r['seeds'])}"
+        out.append(f"| {label} | {alpha} | {runs} | {float(r['MC']):.1f} ± {float(r['MC_sem']):.1f} | "
+                   f"{float(r['AT']):.2f} ± {float(r['AT_sem']):.2f} | {float(r['CR']):.1f} ± {float(r['CR_sem']):.1f} |")
+    depends = []
+    for a, b in itertools.combinations(grid, 2):
+        for metric in ("MC", "CR"):
+            z, d = separation(a, b, metric)
+            if abs(z) > 2:
+                depends.append((abs(z), f"{metric} α={a['alpha']}→{b['alpha']}: {d:+.1f} ({z:+.1f} SEM)"))
+    depends.sort(reverse=True)
+    out += ["", "- issue's criterion (two α differ by > 2 SEM): " +
+            ("**met**; largest: " + "; ".join(text for _, text in depends[:3]) if depends else "not met")]
+    if 0.0 in by_alpha:
+        selfish = by_alpha[0.0]
+        gains = []
+        for alpha in (0.5, 1.0):
+            if alpha not in by_alpha:
+                continue
+            z_mc, d_mc = separation(selfish, by_alpha[alpha], "MC")
+            z_cr, d_cr = separation(selfish, by_alpha[alpha], "CR")
+            gains.append(f"α={alpha:g}: MC {d_mc:+.1f} ({z_mc:+.1f} SEM), CR {d_cr:+.1f} ({z_cr:+.1f} SEM)")
+            verdicts = [text for ok, text in ((z_mc > 2, "MC gains"), (z_cr < -2, "CR falls")) if ok]
+            costs = [text for ok, text in ((z_mc < -2, "MC falls"), (z_cr > 2, "CR rises")) if ok]
+            if verdicts:
+                gains[-1] += " — **altruism pays** (" + ", ".join(verdicts) + ")"
+            if costs:
+                gains[-1] += " — at a cost (" + ", ".join(costs) + ")"
+        out.append("- dilemma criterion (α > 0 against α = 0): " + "; ".join(gains))
+    return "\n".join(out) + "\n"
+
+
+def main(paths):
+    paths = paths or sorted(p for p in glob.glob("docs/data/study/*.csv") if not p.endswith("-runs.csv"))
+    if not paths:
+        sys.exit("study_report: no CSV given and none in docs/data/study/")
+    print("\n".join(cell_report(p) for p in paths))
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
