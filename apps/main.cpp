@@ -1,6 +1,7 @@
 #include <cstdio>
 #include <exception>
 
+#include "analysis/process_group.hpp"
 #include "commands.hpp"
 #include "env/error.hpp"
 #include "ffr/build_info.hpp"
@@ -36,6 +37,9 @@ int main(int argc, char** argv) {
   }
   try {
     if (run) run();
+  } catch (const ffr::RankFailure& e) {
+    if (ffr::ProcessGroup::world().is_root()) std::fprintf(stderr, "ffr: error: %s\n", e.what());
+    return 2;
   } catch (const ffr::Error& e) {
     std::fprintf(stderr, "ffr: error: %s\n", e.what());
     return 2;

@@ -84,6 +84,11 @@ TEST(Mpi, ARankThatFailsStopsTheJobWithItsMessage) {
   EXPECT_NE(failed.status, 0) << failed.output;
   EXPECT_THAT(failed.output, HasSubstr("ffr: error: rank 1: run folder"));
   EXPECT_THAT(failed.output, HasSubstr("fixed-alpha0-r2t-s1"));
+  std::size_t printed = 0;
+  for (auto at = failed.output.find("ffr: error:"); at != std::string::npos; at = failed.output.find("ffr: error:", at + 1)) {
+    ++printed;
+  }
+  EXPECT_EQ(printed, 1u) << "every rank learns the failure; only the root prints it\n" << failed.output;
   fs::remove_all(dir);
 }
 

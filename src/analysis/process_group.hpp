@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "env/error.hpp"
+
 namespace ffr {
 
 class ProcessGroup {
@@ -42,6 +44,13 @@ class ProcessGroup {
   ProcessGroup();
   int rank_ = 0;
   int size_ = 1;
+};
+
+/// A rank's failure as every rank of share() learns it: the same message everywhere, so
+/// the command prints it at the root alone.
+class RankFailure : public Error {
+ public:
+  using Error::Error;
 };
 
 /// Whether this build can run under MPI.
