@@ -6,7 +6,9 @@
 #include <cmath>
 #include <numbers>
 
+#include "env/error.hpp"
 #include "learn/gae.hpp"
+#include "learn/learn_settings.hpp"
 #include "learn/method.hpp"
 #include "learn/ppo.hpp"
 
@@ -140,6 +142,18 @@ TEST(Methods, GradientClippingIsPerNetworkSoCriticsDoNotShrinkTheActorsStep) {
   const auto three = actor_after_update("fixed-alpha");
   ASSERT_EQ(one.size(), three.size());
   for (std::size_t k = 0; k < one.size(); ++k) EXPECT_TRUE(torch::allclose(one[k], three[k], 1e-6, 1e-7)) << k;
+}
+
+TEST(LearnSettings, RetiredHorizonIsAcceptedAndDropped) {
+  // Checkpoints written while learn.horizon existed name it; they still load.
+  nlohmann::json old = run_settings_to_json(RunSettings{});
+  old["learn"]["horizon"] = 64;
+  const RunSettings s = run_settings_from_json(old);
+  EXPECT_FALSE(run_settings_to_json(s)["learn"].contains("horizon"));
+  EXPECT_EQ(run_settings_to_json(s), run_settings_to_json(RunSettings{}));
+  // Any other unknown learner key is still an error naming it.
+  old["learn"]["horizon_typo"] = 1;
+  EXPECT_THROW(run_settings_from_json(old), Error);
 }
 
 }  // namespace

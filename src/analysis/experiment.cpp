@@ -129,7 +129,7 @@ bool Experiment::share(std::size_t items, const std::function<bool(std::size_t)>
   const ProcessGroup::Shared shared = group.share(
       items, [&](std::size_t k) { return !stopped() && work(k); },
       [&] { return nlohmann::json{{"rank", group.rank()}, {"work", work_json(counts_)}, {"runs", runs_}}.dump(); });
-  if (!shared.failure.empty()) throw Error(shared.failure);
+  if (!shared.failure.empty()) throw RankFailure(shared.failure);
   for (const std::string& report : shared.reports) ranks_.push_back(nlohmann::json::parse(report));
   halted_ = shared.stopped;
   // The root's own share is in ranks_; what follows at the root is counted afresh.
@@ -150,11 +150,14 @@ bool Experiment::ensure_trained(const RunRequest& run) {
     return train(run.dir, run.seed, std::make_unique<Trainer>(run.settings, run.seed, run.dir), false);
   }
   const CheckpointInfo info = read_info(run.dir);
+  // Read back through the settings reader, so that a run written before a setting existed
+  // compares as having its default (which it had), and a retired setting is ignored.
+  const nlohmann::json stored = run_settings_to_json(run_settings_from_json(info.settings));
   const nlohmann::json wanted = run_settings_to_json(run.settings);
-  if (info.seed != run.seed || info.settings != wanted) {
+  if (info.seed != run.seed || stored != wanted) {
     std::vector<std::string> differences;
     if (info.seed != run.seed) differences.push_back("its seed is " + std::to_string(info.seed));
-    for (const nlohmann::json& change : nlohmann::json::diff(info.settings, wanted)) {
+    for (const nlohmann::json& change : nlohmann::json::diff(stored, wanted)) {
       differences.push_back(change.at("path").get<std::string>());
     }
     throw Error("run folder '" + run.dir + "' holds a run with other settings (" + joined(differences) +

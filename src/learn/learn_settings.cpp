@@ -17,7 +17,6 @@ struct LearnSettingsFields {
     visit("learn", "alpha", l.alpha);
     visit("learn", "steps", l.steps);
     visit("learn", "worlds", l.worlds);
-    visit("learn", "horizon", l.horizon);
     visit("learn", "env_threads", l.env_threads);
     visit("learn", "torch_threads", l.torch_threads);
     visit("learn", "hidden", l.hidden);
@@ -66,7 +65,6 @@ void validate(const LearnSettings& s) {
   require(s.alpha >= -1 && s.alpha <= 1, "alpha", "must be in [-1, 1]", s.alpha);
   require(s.steps >= 1, "steps", "must be >= 1", static_cast<double>(s.steps));
   require(s.worlds >= 1 && s.worlds <= 4096, "worlds", "must be in [1, 4096]", s.worlds);
-  require(s.horizon >= 1, "horizon", "must be >= 1", s.horizon);
   require(s.env_threads >= 1 && s.env_threads <= 256, "env_threads", "must be in [1, 256]", s.env_threads);
   require(s.torch_threads >= 1 && s.torch_threads <= 256, "torch_threads", "must be in [1, 256]", s.torch_threads);
   require(s.hidden >= 1, "hidden", "must be >= 1", s.hidden);
@@ -107,7 +105,12 @@ RunSettings run_settings_from_json(const nlohmann::json& j) {
   env.erase("learn");
   from_json(env, s.env);
   nlohmann::json learn = nlohmann::json::object();
-  if (j.contains("learn")) learn["learn"] = j["learn"];
+  if (j.contains("learn")) {
+    learn["learn"] = j["learn"];
+    // learn.horizon was a setting nothing read (an iteration runs every episode to its
+    // end); the checkpoints and run folders written while it existed still name it.
+    if (learn["learn"].is_object()) learn["learn"].erase("horizon");
+  }
   settings_from_json(learn, s, LearnSettingsFields{});
   return s;
 }

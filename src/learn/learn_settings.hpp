@@ -15,7 +15,6 @@ struct LearnSettings {
   double alpha = 0.0;         ///< the frozen alpha of fixed-alpha, in [-1, 1]
   std::int64_t steps = 2'000'000;  ///< budget in agent-steps
   int worlds = 16;            ///< environments stepped together
-  int horizon = 64;           ///< control steps per world per iteration
   int env_threads = 2;
   int torch_threads = 1;
   int hidden = 64;            ///< units per hidden layer
