@@ -120,7 +120,8 @@ TEST(ModuleChange, EpisodeLengthAndConflictAccountingOverBothParts) {
   const double causes = joined.conflict_rate * 14 / 100;
   EXPECT_NEAR(causes, std::round(causes), 1e-9);
   EXPECT_GT(joined.conflicts, 0);
-  EXPECT_LE(joined.conflict_rate, 100);
+  EXPECT_GE(causes, 1);
+  EXPECT_LE(causes, joined.conflicts) << "each module counted caused at least one conflict";
 }
 
 TEST(ModuleChange, GreedyControllerRecoversFromFailureAndJoining) {

@@ -44,8 +44,10 @@ void PolicyController::act(const Env& env, std::span<float> actions) {
   const torch::Tensor mean = learner_->actor()->mean(input).contiguous();
   const float* mu = mean.data_ptr<float>();
   const float* log_std = learner_->actor()->log_std().data_ptr<float>();
-  for (int k = 0; k < env.size() * 3; ++k) {
-    const double sample = deterministic_ ? mu[k] : mu[k] + std::exp(static_cast<double>(log_std[k % 3])) * standard_normal(rng_);
+  for (int k = 0; k < env.size() * Env::kActionSize; ++k) {
+    const double sample = deterministic_ ? mu[k]
+                                         : mu[k] + std::exp(static_cast<double>(log_std[k % Env::kActionSize])) *
+                                                       standard_normal(rng_);
     actions[k] = static_cast<float>(std::clamp(sample, -1.0, 1.0));
   }
 }

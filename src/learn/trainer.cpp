@@ -15,6 +15,11 @@
 #include "learn/gae.hpp"
 
 namespace ffr {
+namespace {
+
+constexpr int kAct = Env::kActionSize;
+
+}  // namespace
 
 void configure_threads(int torch_threads, int blas_threads) {
   using SetThreads = void (*)(int);
@@ -23,7 +28,7 @@ void configure_threads(int torch_threads, int blas_threads) {
 }
 
 int critic_input_size(const Method& method, int observation_size) {
-  return method.mean_field_critic_input() ? 2 * observation_size + 3 : observation_size;
+  return method.mean_field_critic_input() ? 2 * observation_size + Env::kActionSize : observation_size;
 }
 
 /// Preallocated rollout storage, [step][agent] row-major; row T holds the bootstrap state.
@@ -38,7 +43,7 @@ struct Trainer::Buffers {
   Buffers(int t, int a, int o, int c)
       : steps(t), agents(a), obs(o), critic_in(c),
         observations(static_cast<std::size_t>(t + 1) * a * o), critic_inputs(static_cast<std::size_t>(t + 1) * a * c),
-        raw(static_cast<std::size_t>(t) * a * 3), clipped(static_cast<std::size_t>(t + 1) * a * 3),
+        raw(static_cast<std::size_t>(t) * a * kAct), clipped(static_cast<std::size_t>(t + 1) * a * kAct),
         log_probs(static_cast<std::size_t>(t) * a), noise(a), done(static_cast<std::size_t>(t) * a),
         valid(static_cast<std::size_t>(t) * a), reward_own(static_cast<std::size_t>(t) * a),
         reward_mf(static_cast<std::size_t>(t) * a), reward_mf_or_own(static_cast<std::size_t>(t) * a),
@@ -165,7 +170,7 @@ nlohmann::json Trainer::iterate() {
                            .index_select(0, index)
                            .clone();
   batch.raw_actions =
-      torch::from_blob(buf.raw.data(), {static_cast<long>(used) * a, 3}).index_select(0, index).clone();
+      torch::from_blob(buf.raw.data(), {static_cast<long>(used) * a, kAct}).index_select(0, index).clone();
   batch.log_probs = torch::from_blob(buf.log_probs.data(), {static_cast<long>(used) * a}).index_select(0, index).clone();
   batch.modules = index.remainder(task_->size());
   batch.noise = torch::from_blob(buf.noise.data(), {a}).index_select(0, index.remainder(a)).clone();
@@ -225,15 +230,15 @@ void Trainer::collect(Buffers& buf, nlohmann::json& row) {
           torch::from_blob(buf.observations.data() + static_cast<std::ptrdiff_t>(t) * a * obs, {a, obs})).contiguous();
     }
     const float* mu = mean.data_ptr<float>();
-    float* raw = buf.raw.data() + static_cast<std::ptrdiff_t>(t) * a * 3;
-    float* act = buf.clipped.data() + static_cast<std::ptrdiff_t>(t) * a * 3;
+    float* raw = buf.raw.data() + static_cast<std::ptrdiff_t>(t) * a * kAct;
+    float* act = buf.clipped.data() + static_cast<std::ptrdiff_t>(t) * a * kAct;
     for (int k = 0; k < a; ++k) {
       double lp = 0;
-      for (int c = 0; c < 3; ++c) {
+      for (int c = 0; c < kAct; ++c) {
         const double z = standard_normal(rng_);
         const double sigma = std::exp(static_cast<double>(log_std[c]));
-        raw[3 * k + c] = static_cast<float>(mu[3 * k + c] + sigma * z);
-        act[3 * k + c] = std::clamp(raw[3 * k + c], -1.0f, 1.0f);
+        raw[kAct * k + c] = static_cast<float>(mu[kAct * k + c] + sigma * z);
+        act[kAct * k + c] = std::clamp(raw[kAct * k + c], -1.0f, 1.0f);
         lp += -0.5 * z * z - log_std[c] - 0.9189385332046727;
       }
       buf.log_probs[static_cast<std::size_t>(t) * a + k] = static_cast<float>(lp);
@@ -243,7 +248,7 @@ void Trainer::collect(Buffers& buf, nlohmann::json& row) {
       const Env& e = env_->env(b);
       for (int i = 0; i < n; ++i) acting[b * n + i] = !e.done() && !(e.terminated_modules() & module_bit(i));
     }
-    env_->step(std::span<const float>(act, static_cast<std::size_t>(a) * 3));
+    env_->step(std::span<const float>(act, static_cast<std::size_t>(a) * kAct));
     const auto r = env_->rewards(), r_mf = env_->mean_field_rewards(), r_g = env_->global_rewards();
     for (int b = 0; b < worlds; ++b) {
       const Env& e = env_->env(b);
@@ -274,7 +279,7 @@ void Trainer::collect(Buffers& buf, nlohmann::json& row) {
             .clamp(-1, 1)
             .contiguous();
     std::copy(mean.data_ptr<float>(), mean.data_ptr<float>() + mean.numel(),
-              buf.clipped.begin() + static_cast<std::ptrdiff_t>(t) * a * 3);
+              buf.clipped.begin() + static_cast<std::ptrdiff_t>(t) * a * kAct);
   }
   // Critic inputs for every stored state; MFPPO's add the neighbourhood means.
   for (int s = 0; s <= t; ++s) {
@@ -292,8 +297,8 @@ void Trainer::collect(Buffers& buf, nlohmann::json& row) {
         const int j = world_first + std::countr_zero(rest);
         const float* oj = buf.observations.data() + (static_cast<std::ptrdiff_t>(s) * a + j) * obs;
         for (int x = 0; x < obs; ++x) c[obs + x] += oj[x] / static_cast<float>(count);
-        const float* aj = buf.clipped.data() + (static_cast<std::ptrdiff_t>(s) * a + j) * 3;
-        for (int x = 0; x < 3; ++x) c[2 * obs + x] += aj[x] / static_cast<float>(count);
+        const float* aj = buf.clipped.data() + (static_cast<std::ptrdiff_t>(s) * a + j) * kAct;
+        for (int x = 0; x < kAct; ++x) c[2 * obs + x] += aj[x] / static_cast<float>(count);
       }
     }
   }
