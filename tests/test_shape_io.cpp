@@ -12,10 +12,9 @@
 #include "env/file_io.hpp"
 #include "env/shape_io.hpp"
 #include "env/shapes.hpp"
-
-namespace ffr {
 #include "scratch.hpp"
 
+namespace ffr {
 namespace {
 
 using ::testing::HasSubstr;
