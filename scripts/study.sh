@@ -4,7 +4,7 @@
 # greedy and the planner beside it, seeds 1..SEEDS, shared among RANKS MPI ranks. Finished
 # runs and evaluations are reused, so an interrupted study continues where it stopped.
 # Each cell's sweep.csv is copied to docs/data/study/<preset>-<task>-n<N>.csv as soon as
-# the cell is finished.
+# the cell is finished, with one row per training run in <cell>-runs.csv.
 #
 #   scripts/study.sh [PRESET ...]              (default: every preset in data/configs/)
 #   TASKS="r2t r2phi" MODULES=12 SEEDS=3 RANKS=2 scripts/study.sh impact paper
@@ -51,6 +51,7 @@ for preset in "${presets[@]}"; do
     "${launch[@]}" "$ffr" sweep-alpha --config "data/configs/$preset.json" --task "$task" --modules "$modules" \
       --alphas "$alphas" --seeds "$seeds" --learned --set learn.env_threads=1 --out "$out/$cell" "${sweep_args[@]}"
     cp "$out/$cell/sweep.csv" "docs/data/study/$cell.csv"
+    python3 scripts/study_runs.py "$out/$cell" > "docs/data/study/$cell-runs.csv"
     echo "study: $cell done in $(( $(date +%s) - start )) s -> docs/data/study/$cell.csv"
   done
 done

@@ -6,7 +6,8 @@ Reads the sweep CSVs that scripts/study.sh copies to docs/data/study/ and prints
 ran: the issue's (two alphas differ by more than 2 SEM in MC or CR) and the dilemma's (the
 better of alpha = 0.5 and 1 beats alpha = 0 by more than 2 SEM in MC, or in CR).
 
-    scripts/study_report.py [CSV ...]        (default: docs/data/study/*.csv)
+    scripts/study_report.py [CSV ...]            (default: docs/data/study/*.csv)
+    scripts/study_report.py --summary [CSV ...]  one table, MC / CR of every cell side by side
 """
 import csv
 import glob
@@ -71,11 +72,34 @@ def cell_report(path):
     return "\n".join(out) + "\n"
 
 
-def main(paths):
+def summary(paths):
+    """Rows: the grid's alphas and the references; columns: the cells; entries MC / CR."""
+    cells = [(path.rsplit("/", 1)[-1].removesuffix(".csv"), read(path)) for path in paths]
+    labels = []
+    for _, rows in cells:
+        for r in rows:
+            label = f"α = {r['alpha']}" if r["policy"] == "fixed-alpha" else r["policy"]
+            if label not in labels:
+                labels.append(label)
+    out = ["| policy | " + " | ".join(name for name, _ in cells) + " |", "|---|" + "---|" * len(cells)]
+    for label in labels:
+        entries = []
+        for _, rows in cells:
+            row = next((r for r in rows
+                        if (f"α = {r['alpha']}" if r["policy"] == "fixed-alpha" else r["policy"]) == label), None)
+            entries.append("–" if row is None else
+                           f"{float(row['MC']):.1f} ± {float(row['MC_sem']):.1f} / "
+                           f"{float(row['CR']):.1f} ± {float(row['CR_sem']):.1f}")
+        out.append(f"| {label} | " + " | ".join(entries) + " |")
+    return "\n".join(out)
+
+
+def main(args):
+    paths = [a for a in args if a != "--summary"]
     paths = paths or sorted(p for p in glob.glob("docs/data/study/*.csv") if not p.endswith("-runs.csv"))
     if not paths:
         sys.exit("study_report: no CSV given and none in docs/data/study/")
-    print("\n".join(cell_report(p) for p in paths))
+    print(summary(paths) if "--summary" in args else "\n".join(cell_report(p) for p in paths))
 
 
 if __name__ == "__main__":
