@@ -1,66 +1,51 @@
 #include <cstdio>
-#include <nlohmann/json.hpp>
 
 #include "analysis/compare.hpp"
-#include "analysis/process_group.hpp"
 #include "commands.hpp"
-#include "env/file_io.hpp"
-#include "env/run_info.hpp"
 
 namespace ffr::cli {
 
 void add_compare(CLI::App& app, Run& run) {
-  auto* compare = app.add_subcommand("compare", "Table 1: MC, AT, CR per method and task, with the planner's row");
+  auto* compare = app.add_subcommand("compare", "Table 1: MC, AT, CR per method and task, with greedy and planner rows");
   static SettingsOptions options;
-  static PlanOptions plan_options;
-  static std::string methods = "appo,ippo1,ippo2,mfppo,copo", policies = "runs/curves", out;
-  static std::vector<std::uint64_t> seeds = {1};
+  static AnalysisOptions ao;
   static CompareOptions co;
-  static bool no_planner = false;
+  static std::string methods = "appo,ippo1,ippo2,mfppo,copo";
+  static std::int64_t steps = 0;
+  static bool no_greedy = false;
   options.add_to(*compare);
   compare->get_option("--task")->description("Comma-separated tasks, e.g. r2t,r2a,r2phi");
-  plan_options.add_to(*compare);
-  compare->add_option("--methods", methods, "Comma-separated methods; empty for the planner alone")
+  ao.add_to(*compare);
+  compare->get_option("--out")->description("Output folder: table.{md,csv,png,svg}, manifest.json, evaluations/ (default runs/compare)");
+  compare->add_option("--methods", methods, "Comma-separated methods; empty for the references alone")
       ->capture_default_str();
-  compare->add_option("--policies", policies, "Folder of trained runs named <method>-<task>-s<seed>")
+  compare->add_option("--policies", co.policies.policies, "Folder of trained runs named <method>-<task>-s<seed>")
       ->capture_default_str();
-  compare->add_option("--seeds", seeds, "Policy seeds (runs) per method and task")->delimiter(',')->capture_default_str();
-  compare->add_option("--episodes", co.episodes, "Test episodes per policy seed")
-      ->check(CLI::Range(1, 100000))
+  compare->add_option("--seeds", co.policies.seeds, "Policy seeds (runs) per method and task")
+      ->delimiter(',')
       ->capture_default_str();
-  compare->add_option("--planner-episodes", co.planner_episodes, "Planned episodes per task")
-      ->check(CLI::Range(1, 100000))
-      ->capture_default_str();
-  compare->add_option("--eval-seed", co.eval_seed, "Seed of the test episodes")->capture_default_str();
-  compare->add_flag("--train-missing", co.train_missing, "Train absent policies with the default settings");
-  compare->add_flag("--no-planner", no_planner, "Leave out the planner's row");
-  compare->add_option("--out", out, "Output folder: table.md, table.csv, manifest.json");
-  compare->callback([&run] {
-    run = [] {
-      const std::vector<EnvSettings> tasks = options.resolve_each_task();
+  compare->add_flag("--train-missing", co.policies.train_missing,
+                    "Train absent policies (and finish interrupted ones) with the settings given");
+  compare->add_option("--steps", steps, "Budget in agent-steps of policies trained here (default learn.steps)")
+      ->check(CLI::PositiveNumber);
+  compare->add_flag("--no-greedy", no_greedy, "Leave out the greedy controller's rows");
+  compare->callback([&run, compare] {
+    run = [compare] {
       CompareOptions o = co;
+      const std::vector<RunSettings> runs =
+          options.resolve_each_run(steps > 0 ? std::vector<std::string>{"learn.steps=" + std::to_string(steps)}
+                                             : std::vector<std::string>{});
+      for (const RunSettings& r : runs) o.tasks.push_back(r.env);
+      o.policies.learn = runs.front().learn;
       o.methods = methods.empty() ? std::vector<std::string>{} : split_list(methods, "--methods");
-      o.seeds = seeds;
-      o.policies = policies;
-      o.plan = plan_options.resolve();
-      o.planner = !no_planner;
-      if (!out.empty()) ensure_writable_dir(out);
-      const std::vector<CompareRow> rows = run_compare(tasks, o, true);
-      if (!ProcessGroup::world().is_root()) return;  // an MPI rank: its trainings are done
-      const std::string markdown = compare_markdown(rows);
-      std::printf("%s", markdown.c_str());
-      if (out.empty()) return;
-      nlohmann::json task_settings = nlohmann::json::array();
-      for (const EnvSettings& s : tasks) task_settings.push_back(s);
-      const nlohmann::json manifest = {
-          {"command", "compare"},       {"methods", o.methods},     {"policies", o.policies},
-          {"seeds", o.seeds},           {"episodes", o.episodes},   {"planner_episodes", o.planner_episodes},
-          {"eval_seed", o.eval_seed},   {"planner", o.planner},     {"plan_settings", o.plan},
-          {"settings", task_settings},  {"versions", versions_json()}, {"created", utc_timestamp()}};
-      write_file_atomic(out + "/table.md", markdown);
-      write_file_atomic(out + "/table.csv", compare_csv(rows));
-      write_file_atomic(out + "/manifest.json", manifest.dump(2) + "\n");
-      std::printf("wrote %s/{table.md,table.csv,manifest.json}\n", out.c_str());
+      o.test = ao.test;
+      o.greedy = !no_greedy;
+      o.planner = ao.planner();
+      o.out = ao.out.empty() ? "runs/compare" : ao.out;
+      o.invocation = "ffr compare\n" + compare->config_to_str();
+      const CompareResult result = run_compare(o, stop_on_signal(), true);
+      if (result.complete) std::printf("%s", compare_markdown(result.rows).c_str());
+      report_outcome(result, o.out, "table");
     };
   });
 }

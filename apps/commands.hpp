@@ -41,6 +41,8 @@ struct SettingsOptions {
   EnvSettings resolve() const;
   /// resolve() once per task of a comma-separated --task list (commands over several tasks).
   std::vector<EnvSettings> resolve_each_task() const;
+  /// Environment and learner (learn.* overrides allowed) once per task, `extra` overrides last.
+  std::vector<RunSettings> resolve_each_run(const std::vector<std::string>& extra = {}) const;
 };
 
 /// The planner options of plan, dataset and compare: --planner, --optimizer, --param

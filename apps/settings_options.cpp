@@ -36,15 +36,36 @@ std::vector<std::string> SettingsOptions::all_overrides() const {
 
 EnvSettings SettingsOptions::resolve() const { return load_env_settings(config, all_overrides()); }
 
-std::vector<EnvSettings> SettingsOptions::resolve_each_task() const {
-  if (task.empty()) return {resolve()};
-  std::vector<EnvSettings> each;
-  SettingsOptions one = *this;
-  for (const std::string& name : split_list(task, "--task")) {
+namespace {
+
+/// `resolve(one)` for each task of a comma-separated --task list, `one` being `options` with that task alone.
+template <class Resolve>
+auto each_task(const SettingsOptions& options, const Resolve& resolve) {
+  std::vector<decltype(resolve(options))> each;
+  if (options.task.empty()) {
+    each.push_back(resolve(options));
+    return each;
+  }
+  SettingsOptions one = options;
+  for (const std::string& name : split_list(options.task, "--task")) {
     one.task = name;
-    each.push_back(one.resolve());
+    each.push_back(resolve(one));
   }
   return each;
+}
+
+}  // namespace
+
+std::vector<EnvSettings> SettingsOptions::resolve_each_task() const {
+  return each_task(*this, [](const SettingsOptions& one) { return one.resolve(); });
+}
+
+std::vector<RunSettings> SettingsOptions::resolve_each_run(const std::vector<std::string>& extra) const {
+  return each_task(*this, [&](const SettingsOptions& one) {
+    std::vector<std::string> all = one.all_overrides();
+    all.insert(all.end(), extra.begin(), extra.end());
+    return load_run_settings(one.config, all);
+  });
 }
 
 }  // namespace ffr::cli

@@ -158,7 +158,7 @@ TEST_F(Cli, PlannerCommandsRejectBadSettings) {
   expect_error(ffr("plan --optimizer ipopt"), "ipopt");
   expect_error(ffr("plan --render"), "--render needs --out");
   expect_error(ffr("dataset --task r2t,,r2a --out " + (dir_ / "d.h5").string()), "empty item");
-  expect_error(ffr("compare --task r2t --methods appo --policies " + dir_.string()), "appo-r2t-s1");
+  expect_error(ffr("compare --task r2t --methods appo --policies " + dir_.string() + " --out " + (dir_ / "cmp").string()), "appo-r2t-s1");
   expect_error(ffr("train --task r2t --warm-start " + write("not.h5", "plain text") + " --out " +
                    (dir_ / "run").string()),
                "not.h5");

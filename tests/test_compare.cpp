@@ -1,4 +1,5 @@
-// The comparison table: rows per method and task, the planner's row, missing policies.
+// The comparison table: rows per method and task, greedy and planner rows, missing
+// policies, policies trained elsewhere, reuse on a rerun.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -17,6 +18,8 @@ namespace fs = std::filesystem;
 
 fs::path scratch(const std::string& name) { return test::scratch_dir("compare", name); }
 
+const std::atomic<bool> never{false};
+
 EnvSettings small_task(const std::string& name) {
   EnvSettings s;
   s.task.name = name;
@@ -25,75 +28,139 @@ EnvSettings small_task(const std::string& name) {
   return s;
 }
 
+/// Options over `tasks` with policies and results in `dir`, no references.
+CompareOptions options(const fs::path& dir, std::vector<EnvSettings> tasks) {
+  CompareOptions o;
+  o.tasks = std::move(tasks);
+  o.policies.policies = (dir / "policies").string();
+  o.out = (dir / "out").string();
+  o.greedy = false;
+  o.planner.enabled = false;
+  return o;
+}
+
 TEST(Compare, MissingPoliciesAreAllNamed) {
   const fs::path dir = scratch("missing");
-  CompareOptions o;
+  CompareOptions o = options(dir, {small_task("r2t"), small_task("r2a")});
   o.methods = {"appo", "ippo1"};
-  o.policies = dir.string();
-  o.seeds = {1, 2};
+  o.policies.seeds = {1, 2};
   try {
-    run_compare({small_task("r2t")}, o, false);
+    run_compare(o, never, false);
     FAIL() << "no error";
   } catch (const Error& e) {
     const std::string m = e.what();
-    for (const char* run : {"appo-r2t-s1", "appo-r2t-s2", "ippo1-r2t-s1", "ippo1-r2t-s2"}) {
+    for (const char* run : {"appo-r2t-s1", "appo-r2t-s2", "ippo1-r2t-s1", "ippo1-r2t-s2", "appo-r2a-s2"}) {
       EXPECT_NE(m.find(run), std::string::npos) << m;
     }
   }
 }
 
 TEST(Compare, UnknownMethodIsAnError) {
-  CompareOptions o;
+  CompareOptions o = options(scratch("unknown"), {small_task("r2t")});
   o.methods = {"ppo9"};
-  EXPECT_THROW(run_compare({small_task("r2t")}, o, false), Error);
+  EXPECT_THROW(run_compare(o, never, false), Error);
 }
 
-TEST(Compare, PolicyRowsPoolEpisodesOverSeeds) {
-  const fs::path dir = scratch("rows");
+/// A one-iteration policy of `method` for seeds 1 and 2 under `dir`/policies, trained in `env`.
+void tiny_policies(const fs::path& dir, const EnvSettings& env, const std::string& method) {
   for (const std::uint64_t seed : {1, 2}) {
     RunSettings s;
-    s.env = small_task("r2t");
-    s.learn.algo = "ippo1";
+    s.env = env;
+    s.learn.algo = method;
     s.learn.worlds = 2;
     s.learn.env_threads = 1;
-    const std::string run = policy_dir(dir.string(), "ippo1", "r2t", seed);
+    const std::string run = policy_dir((dir / "policies").string(), method, env.task.name, seed);
     fs::create_directories(run);
     Trainer t(s, seed, run);
     t.iterate();
     t.save_checkpoint();
   }
-  CompareOptions o;
-  o.methods = {"ippo1"};
-  o.policies = dir.string();
-  o.seeds = {1, 2};
-  o.episodes = 3;
-  o.planner = false;
-  const std::vector<CompareRow> rows = run_compare({small_task("r2t")}, o, false);
-  ASSERT_EQ(rows.size(), 1u);
-  EXPECT_EQ(rows[0].method, "ippo1");
-  EXPECT_EQ(rows[0].summary.episodes, 6);
-  EXPECT_EQ(rows[0].summary.seeds, 2);
-  EXPECT_TRUE(std::isfinite(rows[0].summary.congruence.mean));
-  const std::string csv = compare_csv(rows);
+}
+
+TEST(Compare, PolicyRowsPoolEpisodesOverSeedsThenReuseEverything) {
+  const fs::path dir = scratch("rows");
+  tiny_policies(dir, small_task("r2t"), "ippo1");
+  tiny_policies(dir, small_task("r2t"), "appo");
+  CompareOptions o = options(dir, {small_task("r2t")});
+  o.methods = {"ippo1", "appo"};
+  o.policies.seeds = {1, 2};
+  o.test.episodes = 3;
+  o.greedy = true;
+  const CompareResult first = run_compare(o, never, false);
+  ASSERT_TRUE(first.complete);
+  ASSERT_EQ(first.rows.size(), 3u);
+  EXPECT_EQ(first.rows[0].method, "ippo1");
+  EXPECT_EQ(first.rows[0].summary.episodes, 6);
+  EXPECT_EQ(first.rows[0].summary.seeds, 2);
+  EXPECT_FALSE(first.rows[0].coordination.has_value()) << "IPPO-1 learns no coordination";
+  ASSERT_TRUE(first.rows[1].coordination.has_value()) << "APPO's final mean |alpha|";
+  EXPECT_GT(*first.rows[1].coordination, 0.0) << "one meta step moved alpha";
+  EXPECT_EQ(first.rows[2].method, "greedy");
+  EXPECT_EQ(first.rows[2].summary.episodes, 3);
+  EXPECT_EQ(first.work.evaluated, 5) << "four policies and greedy";
+  EXPECT_EQ(first.work.trained, 0);
+  const std::string csv = compare_csv(first.rows);
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
-            "task,method,MC,MC_sem,AT,AT_sem,CR,CR_sem,episodes,seeds,planning_cpu_seconds,makespan,solved");
+            "task,method,MC,MC_sem,AT,AT_sem,CR,CR_sem,episodes,seeds,coordination,planning_cpu_seconds,makespan,solved");
   EXPECT_NE(csv.find("r2t,ippo1,"), std::string::npos);
+  for (const char* file : {"table.md", "table.csv", "manifest.json"}) EXPECT_TRUE(fs::exists(fs::path(o.out) / file)) << file;
+
+  const CompareResult again = run_compare(o, never, false);
+  ASSERT_TRUE(again.complete);
+  EXPECT_EQ(again.work.evaluated, 0);
+  EXPECT_EQ(again.work.evaluations_reused, 5);
+  EXPECT_EQ(compare_csv(again.rows), csv) << "a rerun reads back the same table";
+}
+
+TEST(Compare, PolicyTrainedInAnotherEnvironmentIsRefused) {
+  const fs::path dir = scratch("other-env");
+  tiny_policies(dir, small_task("r2t"), "ippo1");
+  EnvSettings bouncing = small_task("r2t");
+  bouncing.world.restitution = 0.25;
+  CompareOptions o = options(dir, {bouncing});
+  o.methods = {"ippo1"};
+  o.policies.seeds = {1};
+  try {
+    run_compare(o, never, false);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("/world/restitution"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Compare, MissingPoliciesAreTrainedWhenAsked) {
+  const fs::path dir = scratch("train-missing");
+  CompareOptions o = options(dir, {small_task("r2t")});
+  o.methods = {"ippo1"};
+  o.policies.seeds = {1};
+  o.policies.train_missing = true;
+  o.policies.learn.worlds = 2;
+  o.policies.learn.env_threads = 1;
+  o.policies.learn.steps = 1;  // one iteration
+  o.test.episodes = 2;
+  const CompareResult result = run_compare(o, never, false);
+  ASSERT_TRUE(result.complete);
+  EXPECT_EQ(result.work.trained, 1);
+  EXPECT_TRUE(fs::exists(fs::path(o.policies.policies) / "ippo1-r2t-s1" / "checkpoint.pt"));
 }
 
 TEST(Compare, PlannerRowSolvesR2tWithoutConflict) {
   EnvSettings s;
   s.task.name = "r2t";
-  CompareOptions o;
-  o.planner_episodes = 2;
-  const std::vector<CompareRow> rows = run_compare({s}, o, false);
-  ASSERT_EQ(rows.size(), 1u);
-  EXPECT_EQ(rows[0].method, "planner:rrtstar");
-  EXPECT_EQ(rows[0].solved, 2);
-  EXPECT_GE(rows[0].summary.congruence.mean, 95.0);
-  EXPECT_EQ(rows[0].summary.conflict_rate.mean, 0.0);
-  EXPECT_GT(rows[0].planning_cpu_seconds, 0.0);
-  EXPECT_GT(rows[0].makespan, 0.0);
-  const std::string md = compare_markdown(rows);
+  CompareOptions o = options(scratch("planner"), {s});
+  o.planner.enabled = true;
+  o.planner.episodes = 2;
+  const CompareResult result = run_compare(o, never, false);
+  ASSERT_EQ(result.rows.size(), 1u);
+  const CompareRow& row = result.rows[0];
+  EXPECT_EQ(row.method, "planner:rrtstar");
+  ASSERT_TRUE(row.planner.has_value());
+  EXPECT_EQ(row.planner->solved, 2);
+  EXPECT_GE(row.summary.congruence.mean, 95.0);
+  EXPECT_EQ(row.summary.conflict_rate.mean, 0.0);
+  EXPECT_GT(row.planner->planning_cpu_seconds, 0.0);
+  EXPECT_GT(row.planner->makespan, 0.0);
+  const std::string md = compare_markdown(result.rows);
   EXPECT_NE(md.find("| r2t | planner:rrtstar |"), std::string::npos) << md;
 }
 

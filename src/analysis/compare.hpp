@@ -1,46 +1,48 @@
 #pragma once
-// The comparison of the paper's Table 1: MC, AT, CR per method and task, with the
-// centralised planner's row (its compute time and makespan beside its scores).
-#include <cstdint>
+// The comparison of the paper's Table 1: MC, AT, CR per method and task, pooled over
+// policy seeds, with the greedy controller's and the centralised planner's rows (the
+// planner's compute time and makespan beside its scores). An analysis on Experiment like
+// the others: policies trained where missing (--train-missing), evaluations cached in the
+// output folder, both shared among MPI ranks, and a rerun reuses everything finished.
+#include <atomic>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "analysis/rollout.hpp"
-#include "plan/plan_settings.hpp"
+#include "analysis/experiment.hpp"
 
 namespace ffr {
 
 struct CompareOptions {
+  std::vector<EnvSettings> tasks;    ///< each task's environment; a policy must have been trained in it
   std::vector<std::string> methods;  ///< learning methods (learn.algo names); may be empty
-  std::string policies;              ///< folder holding <method>-<task>-s<seed>/checkpoint.pt
-  std::vector<std::uint64_t> seeds = {1};
-  int episodes = 20;                 ///< test episodes per policy seed (deterministic actions)
-  std::uint64_t eval_seed = 1000;
-  bool train_missing = false;        ///< train absent policies with the default settings
-  bool planner = true;               ///< add the planner's row
-  int planner_episodes = 10;
-  PlanSettings plan;
+  PolicySource policies;             ///< folder, seeds, --train-missing and learner; .method is set per method
+  TestEpisodes test;                 ///< per policy seed, deterministic actions
+  bool greedy = true;                ///< add the scripted greedy controller's row
+  PlannerReference planner;          ///< the planner's row (its first planner.episodes test episodes)
+  std::string out = "runs/compare";  ///< table.{md,csv,gp,png,svg}, manifest.json, evaluations/
+  std::string invocation;            ///< recorded in the manifest
 };
 
 struct CompareRow {
   std::string task;
-  std::string method;  ///< a learn.algo name, or "planner:<name>"
+  std::string method;  ///< a learn.algo name, "greedy", or "planner:<name>"
   MetricsSummary summary;
-  /// Planner rows only: mean planning CPU seconds and makespan (after refinement), plans solved.
-  double planning_cpu_seconds = 0;
-  double makespan = 0;
-  int solved = 0;
+  /// Learned coordination at the end of training, mean over seeds: APPO's mean |α| over
+  /// modules, CoPO's mean LCF (z, in [-1, 1]); empty for the other rows.
+  std::optional<double> coordination;
+  std::optional<PlannerEvaluation> planner;  ///< planner rows: compute time, makespan, plans solved
 };
 
-/// `<policies>/<method>-<task>-s<seed>`: where a method's policy for a task is looked for.
-std::string policy_dir(const std::string& policies, const std::string& method, const std::string& task,
-                       std::uint64_t seed);
+struct CompareResult : AnalysisOutcome {
+  std::vector<CompareRow> rows;  ///< per task: each method in order, then greedy, then the planner
+};
 
-/// One row per (task, method) and one planner row per task. `tasks` holds each task's
-/// environment settings. Throws Error listing every missing policy unless train_missing.
-/// Under MPI the ranks share the trainings and only the root returns rows (the others none).
-std::vector<CompareRow> run_compare(const std::vector<EnvSettings>& tasks, const CompareOptions& options,
-                                    bool show_progress);
+/// Trains (with policies.train_missing) or checks every policy, evaluates each seed's policy
+/// and the references, then writes <out>/table.md, table.csv, table.{gp,png,svg} and
+/// manifest.json. Throws Error naming every missing policy (without train_missing) and any
+/// policy trained under other environment settings than its task's.
+CompareResult run_compare(const CompareOptions& options, const std::atomic<bool>& stop, bool show_progress);
 
 /// The table as Markdown (mean ± SEM, episode and seed counts) and as CSV.
 std::string compare_markdown(const std::vector<CompareRow>& rows);

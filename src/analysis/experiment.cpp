@@ -1,5 +1,6 @@
 #include "analysis/experiment.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <csignal>
 #include <cstdio>
@@ -8,7 +9,6 @@
 #include <optional>
 #include <sstream>
 
-#include "analysis/compare.hpp"
 #include "analysis/planning_controller.hpp"
 #include "analysis/process_group.hpp"
 #include "plan/execution.hpp"
@@ -175,19 +175,15 @@ std::vector<std::string> Experiment::method_policies(const PolicySource& source,
   RunSettings settings{env, source.learn};
   settings.learn.algo = source.method;
   validate(settings.learn);
-  std::vector<std::string> dirs, missing;
-  for (const std::uint64_t seed : source.seeds) {
-    dirs.push_back(policy_dir(source.policies, source.method, env.task.name, seed));
-    if (!fs::exists(checkpoint_file(dirs.back()))) missing.push_back(fs::path(dirs.back()).filename().string());
-  }
-  if (!missing.empty() && !source.train_missing) {
+  if (const std::vector<std::string> missing = missing_policies(source, env);
+      !missing.empty() && !source.train_missing) {
     throw Error("no trained policy for " + joined(missing) + " in " + source.policies +
                 " (train them with ffr train, or pass --train-missing)");
   }
-  for (std::size_t i = 0; i < dirs.size(); ++i) {
+  std::vector<std::string> dirs;
+  for (const std::uint64_t seed : source.seeds) {
     if (stopped()) return {};
-    const std::string& dir = dirs[i];
-    const std::uint64_t seed = source.seeds[i];
+    const std::string dir = dirs.emplace_back(policy_dir(source.policies, source.method, env.task.name, seed));
     bool finished = true;
     if (!fs::exists(checkpoint_file(dir))) {
       finished = train(dir, seed, std::make_unique<Trainer>(settings, seed, dir), false);
@@ -255,38 +251,53 @@ MetricsSummary Experiment::evaluate_policies(const std::vector<std::string>& pol
   return summarize(episodes, static_cast<int>(policies.size()));
 }
 
-MetricsSummary Experiment::evaluate_planner(const PlannerReference& planner, const EnvSettings& env,
-                                            std::uint64_t seed, const EpisodeVariant& variant) {
+PlannerEvaluation Experiment::evaluate_planner(const PlannerReference& planner, const EnvSettings& env,
+                                               std::uint64_t seed, const EpisodeVariant& variant) {
   auto task = std::make_shared<const Task>(make_task(env.task, env.world.radius));
-  nlohmann::json key = {{"planner", planner.settings}, {"env", env}, {"episodes", planner.episodes}, {"seed", seed}};
+  // "plans": the result holds the plans' cost beside the episodes (older caches did not).
+  nlohmann::json key = {{"planner", planner.settings}, {"env", env}, {"episodes", planner.episodes}, {"seed", seed},
+                        {"result", "episodes and plans"}};
   add_variant(key, variant);
-  const std::string change = change_label(variant.change);
-  const std::string name = "planner-" + task->name + "-n" + std::to_string(task->size()) + (change.empty() ? "" : "-" + change);
-  const std::string file = (fs::path(out_) / "evaluations" / (file_stem(name) + ".json")).string();
-  return summarize(metrics_from_json(cached(file, key, [&] {
-                     note("planning " + task->name + " (" + std::to_string(task->size()) + " modules, " +
-                          std::to_string(planner.episodes) + " episodes)");
-                     PlanningController controller(planner.settings);
-                     const EnvSettings planned = planner_episode_settings(env);
-                     return metrics_to_json(
-                         play(task, planned, controller, planner.episodes, seed, variant.change, show_progress_));
-                   })),
-                   1);
+  const nlohmann::json result = cached(reference_file("planner", *task, variant.change), key, [&] {
+    note("planning " + task->name + " (" + std::to_string(task->size()) + " modules, " +
+         std::to_string(planner.episodes) + " episodes)");
+    PlanningController controller(planner.settings);
+    const EnvSettings planned = planner_episode_settings(env);
+    const nlohmann::json episodes =
+        metrics_to_json(play(task, planned, controller, planner.episodes, seed, variant.change, show_progress_));
+    double cpu = 0, makespan = 0;
+    int solved = 0;
+    for (const PlanResult& p : controller.plans()) {
+      cpu += p.stats.planning_cpu_seconds;
+      makespan += p.stats.makespan_optimized;
+      solved += p.status == PlanStatus::solved ? 1 : 0;
+    }
+    const double plans = std::max<double>(1, static_cast<double>(controller.plans().size()));
+    return nlohmann::json{{"episodes", episodes},
+                          {"planning_cpu_seconds", cpu / plans},
+                          {"makespan", makespan / plans},
+                          {"solved", solved}};
+  });
+  return {summarize(metrics_from_json(result.at("episodes")), 1), result.at("planning_cpu_seconds").get<double>(),
+          result.at("makespan").get<double>(), result.at("solved").get<int>()};
 }
 
 MetricsSummary Experiment::evaluate_controller(const std::string& name, const EnvSettings& env, const TestEpisodes& test) {
   auto task = std::make_shared<const Task>(make_task(env.task, env.world.radius));
   const nlohmann::json key = {{"controller", name}, {"env", env}, {"episodes", test.episodes}, {"seed", test.seed}};
-  const std::string file = (fs::path(out_) / "evaluations" /
-                            (file_stem(name + "-" + task->name + "-n" + std::to_string(task->size())) + ".json"))
-                               .string();
-  return summarize(metrics_from_json(cached(file, key, [&] {
+  return summarize(metrics_from_json(cached(reference_file(name, *task), key, [&] {
                      note("evaluating " + name + " on " + task->name + " (" + std::to_string(task->size()) +
                           " modules, " + std::to_string(test.episodes) + " episodes)");
                      const std::unique_ptr<Controller> controller = make_controller(name);
                      return metrics_to_json(play(task, env, *controller, test.episodes, test.seed, {}, show_progress_));
                    })),
                    1);
+}
+
+std::string Experiment::reference_file(const std::string& name, const Task& task, const ModuleChange& change) const {
+  const std::string label = change_label(change);
+  const std::string stem = name + "-" + task.name + "-n" + std::to_string(task.size()) + (label.empty() ? "" : "-" + label);
+  return (fs::path(out_) / "evaluations" / (file_stem(stem) + ".json")).string();
 }
 
 PlotStatus Experiment::write_results(const std::string& name, const std::string& csv, const PlotSpec& plot,
@@ -325,6 +336,32 @@ bool Experiment::train(const std::string& dir, std::uint64_t seed, std::unique_p
 
 void Experiment::record_run(const std::string& dir, std::uint64_t seed, const std::string& status) {
   runs_.push_back({{"dir", dir}, {"seed", seed}, {"status", status}});
+}
+
+std::string policy_dir(const std::string& policies, const std::string& method, const std::string& task,
+                       std::uint64_t seed) {
+  return (fs::path(policies) / (method + "-" + task + "-s" + std::to_string(seed))).string();
+}
+
+std::vector<std::string> missing_policies(const PolicySource& source, const EnvSettings& env) {
+  std::vector<std::string> missing;
+  for (const std::uint64_t seed : source.seeds) {
+    const fs::path dir = policy_dir(source.policies, source.method, env.task.name, seed);
+    if (!fs::exists(checkpoint_file(dir.string()))) missing.push_back(dir.filename().string());
+  }
+  return missing;
+}
+
+void check_trained_in(const std::string& dir, const EnvSettings& env) {
+  const nlohmann::json trained = run_settings_from_json(read_info(dir).settings).env;
+  const nlohmann::json wanted = env;
+  if (trained == wanted) return;
+  std::vector<std::string> differences;
+  for (const nlohmann::json& change : nlohmann::json::diff(trained, wanted)) {
+    differences.push_back(change.at("path").get<std::string>());
+  }
+  throw Error("policy '" + dir + "' was trained in another environment than the one asked for (" + joined(differences) +
+              " differ); give the settings it was trained with, or train it again");
 }
 
 std::unique_ptr<PolicyController> load_policy(const std::string& dir, const EnvSettings& env, bool any_module_count) {

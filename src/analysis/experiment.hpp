@@ -58,6 +58,14 @@ struct PlannerReference {
   PlanSettings settings;
 };
 
+/// The planner's test episodes, pooled, and what its plans cost.
+struct PlannerEvaluation {
+  MetricsSummary summary;
+  double planning_cpu_seconds = 0;  ///< mean over the plans made
+  double makespan = 0;              ///< mean over the plans made, after refinement (s)
+  int solved = 0;                   ///< plans that reached the target
+};
+
 /// What an analysis did; a rerun of a finished analysis only reuses.
 struct WorkCounts {
   int trained = 0;             ///< runs started from nothing
@@ -130,8 +138,8 @@ class Experiment {
   /// The planner's test episodes on `env` (its first `planner.episodes`), pooled; cached in
   /// <out>/evaluations/planner-<task>-n<modules>[-<change>].json. With a module change the
   /// planner plans again from the state the change leaves.
-  MetricsSummary evaluate_planner(const PlannerReference& planner, const EnvSettings& env, std::uint64_t seed,
-                                  const EpisodeVariant& variant = {});
+  PlannerEvaluation evaluate_planner(const PlannerReference& planner, const EnvSettings& env, std::uint64_t seed,
+                                     const EpisodeVariant& variant = {});
   /// The test episodes of a scripted controller (make_controller's names) on `env`, pooled;
   /// cached in <out>/evaluations/<name>-<task>-n<modules>.json.
   MetricsSummary evaluate_controller(const std::string& name, const EnvSettings& env, const TestEpisodes& test);
@@ -151,6 +159,8 @@ class Experiment {
   const WorkCounts& counts() const { return counts_; }
 
  private:
+  /// <out>/evaluations/<name>-<task>-n<modules>[-<change>].json: a reference's cache file.
+  std::string reference_file(const std::string& name, const Task& task, const ModuleChange& change = {}) const;
   bool train(const std::string& dir, std::uint64_t seed, std::unique_ptr<Trainer> trainer, bool resumed);
   void record_run(const std::string& dir, std::uint64_t seed, const std::string& status);
 
@@ -170,6 +180,18 @@ Result ended_early(const Experiment& ex) {
   static_cast<AnalysisOutcome&>(result) = ex.unfinished();
   return result;
 }
+
+/// `<policies>/<method>-<task>-s<seed>`: where a method's policy for a task is looked for.
+std::string policy_dir(const std::string& policies, const std::string& method, const std::string& task,
+                       std::uint64_t seed);
+
+/// The folder names of the policies of `source` for the task of `env` that have no checkpoint.
+std::vector<std::string> missing_policies(const PolicySource& source, const EnvSettings& env);
+
+/// Throws Error, naming the settings that differ, when the policy in run folder `dir` was
+/// trained in another environment than `env` (after reading both back, so that settings
+/// added since the run count as their defaults).
+void check_trained_in(const std::string& dir, const EnvSettings& env);
 
 /// The policy in run folder `dir` for deterministic tests on `env`; throws Error when it
 /// does not fit: another observation size, or another number of modules unless

@@ -80,7 +80,7 @@ GeneralizeResult run_generalize(const GeneralizeOptions& o, const std::atomic<bo
       result.rows.push_back({name, t == 0, o.policy.method, ex.evaluate_policies(policies, env, o.test, "on-" + name)});
       if (o.planner.enabled) {
         result.rows.push_back(
-            {name, t == 0, "planner:" + o.planner.settings.planner.name, ex.evaluate_planner(o.planner, env, o.test.seed)});
+            {name, t == 0, "planner:" + o.planner.settings.planner.name, ex.evaluate_planner(o.planner, env, o.test.seed).summary});
       }
     }
     return true;

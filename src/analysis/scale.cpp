@@ -104,7 +104,7 @@ ScaleResult run_scale(const ScaleOptions& o, const std::atomic<bool>& stop, bool
         result.rows.push_back({n, name, o.policy.method,
                                ex.evaluate_policies(policies, env, o.test, "n" + std::to_string(n) + "-" + name, variant)});
         if (o.planner.enabled) {
-          result.rows.push_back({n, name, planner_name, ex.evaluate_planner(o.planner, env, o.test.seed, variant)});
+          result.rows.push_back({n, name, planner_name, ex.evaluate_planner(o.planner, env, o.test.seed, variant).summary});
         }
       }
     }

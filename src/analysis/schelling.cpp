@@ -5,7 +5,6 @@
 #include <numeric>
 #include <sstream>
 
-#include "analysis/compare.hpp"
 #include "analysis/planning_controller.hpp"
 #include "plan/execution.hpp"
 #include "env/error.hpp"

@@ -126,7 +126,7 @@ SweepResult run_sweep_alpha(const SweepOptions& o, const std::atomic<bool>& stop
   if (o.greedy) result.references.push_back({"greedy", ex.evaluate_controller("greedy", o.base.env, o.test), {}, {}});
   if (o.planner.enabled) {
     result.references.push_back({"planner " + o.planner.settings.planner.name,
-                                 ex.evaluate_planner(o.planner, o.base.env, o.test.seed), {}, {}});
+                                 ex.evaluate_planner(o.planner, o.base.env, o.test.seed).summary, {}, {}});
   }
   const int modules = make_task(o.base.env.task, o.base.env.world.radius).size();
   nlohmann::json references = nlohmann::json::array();

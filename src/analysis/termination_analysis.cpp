@@ -83,7 +83,7 @@ TerminationResult run_termination(const TerminationOptions& o, const std::atomic
   const bool collected = collect();
   result.work = ex.counts();
   if (!collected) return result;
-  if (o.planner.enabled) result.planner = ex.evaluate_planner(o.planner, o.env, o.test.seed);
+  if (o.planner.enabled) result.planner = ex.evaluate_planner(o.planner, o.env, o.test.seed).summary;
   const nlohmann::json details = {
       {"analysis", "termination"},
       {"method", o.policy.method},

@@ -1,0 +1,85 @@
+// The layers of docs/architecture.md hold: apps → analysis → {learn, plan, render} → env,
+// no include goes back up, and the heavy third-party libraries stay in their layers (env
+// never sees torch, OMPL, NLopt or cairo; plan never sees torch). Read from the source
+// tree, so a new include that breaks the layering fails here, not in review.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <set>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Layer {
+  std::set<std::string> project;  ///< src/<layer> folders it may include from
+  std::set<std::string> banned;   ///< third-party include prefixes it must not use
+};
+
+const std::map<std::string, Layer>& layers() {
+  static const std::map<std::string, Layer> all = {
+      {"env", {{"env", "ffr"}, {"torch", "ompl", "nlopt", "cairo", "H5", "hdf5", "mpi"}}},
+      {"learn", {{"env", "learn", "ffr"}, {"box2d", "ompl", "nlopt", "cairo", "H5", "hdf5", "mpi"}}},
+      {"plan", {{"env", "plan", "ffr"}, {"box2d", "torch", "cairo", "H5", "hdf5", "mpi"}}},
+      {"render", {{"env", "render", "ffr"}, {"box2d", "torch", "ompl", "nlopt", "H5", "hdf5", "mpi"}}},
+      {"analysis", {{"env", "learn", "plan", "render", "analysis", "ffr"}, {"box2d"}}},
+  };
+  return all;
+}
+
+/// Every `#include` of a file: the quoted ones' first folder, and the angled ones' path.
+struct Includes {
+  std::set<std::string> project, system;
+};
+
+Includes includes_of(const fs::path& file) {
+  static const std::regex quoted(R"(^\s*#\s*include\s*"([^"/]+)/)");
+  static const std::regex angled(R"(^\s*#\s*include\s*<([^>]+)>)");
+  Includes found;
+  std::ifstream in(file);
+  std::string line;
+  std::smatch m;
+  while (std::getline(in, line)) {
+    if (std::regex_search(line, m, quoted)) found.project.insert(m[1]);
+    if (std::regex_search(line, m, angled)) found.system.insert(m[1]);
+  }
+  return found;
+}
+
+TEST(Layering, NoIncludeGoesUpOrReachesABannedLibrary) {
+  const fs::path src = fs::path(FFR_SOURCE_DIR) / "src";
+  int files = 0;
+  for (const auto& [name, layer] : layers()) {
+    ASSERT_TRUE(fs::is_directory(src / name)) << name;
+    for (const auto& entry : fs::recursive_directory_iterator(src / name)) {
+      const std::string ext = entry.path().extension().string();
+      if (ext != ".cpp" && ext != ".hpp") continue;
+      ++files;
+      const Includes inc = includes_of(entry.path());
+      const std::string where = fs::relative(entry.path(), src).string();
+      for (const std::string& dep : inc.project) {
+        EXPECT_TRUE(layer.project.contains(dep)) << where << " includes from " << dep << "/, above its layer";
+      }
+      for (const std::string& header : inc.system) {
+        for (const std::string& banned : layer.banned) {
+          EXPECT_FALSE(header.starts_with(banned)) << where << " includes <" << header << ">, not allowed in " << name;
+        }
+      }
+    }
+  }
+  EXPECT_GT(files, 100) << "the walk found the source tree";
+}
+
+TEST(Layering, EveryLibraryFolderHasALayer) {
+  for (const auto& entry : fs::directory_iterator(fs::path(FFR_SOURCE_DIR) / "src")) {
+    if (entry.is_directory()) {
+      EXPECT_TRUE(layers().contains(entry.path().filename().string())) << entry.path();
+    }
+  }
+}
+
+}  // namespace
