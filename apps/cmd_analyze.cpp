@@ -54,124 +54,160 @@ void resolve_policy_analysis(Options& o, const CLI::App& command, const Settings
   o.invocation = invocation(command);
 }
 
+/// The flags of `ffr analyze schelling`, and the work it does with them.
+struct SchellingCommand {
+  SettingsOptions options;
+  AnalysisOptions ao;
+  SchellingOptions so;
+  std::int64_t steps = 0;
+  CLI::App* command = nullptr;
+
+  void operator()() const;
+};
+
+void SchellingCommand::operator()() const {
+  SchellingOptions o = so;
+  std::vector<std::string> overrides = options.all_overrides();
+  if (steps > 0) overrides.push_back("learn.steps=" + std::to_string(steps));
+  o.base = load_run_settings(options.config, overrides);
+  o.test = ao.test;
+  o.planner = ao.planner();
+  o.out = ao.out_or("schelling", o.base.env.task.name);
+  o.invocation = invocation(*command);
+  const SchellingResult result = run_schelling(o, stop_on_signal(), true);
+  if (result.complete) std::printf("%s", schelling_csv(result.rows).c_str());
+  report_outcome(result, o.out, "schelling");
+}
+
 void add_schelling(CLI::App& analyze, Run& run) {
   auto* schelling = analyze.add_subcommand("schelling", "Schelling diagram: a module's payoff as cooperator and defector");
-  static SettingsOptions options;
-  static AnalysisOptions ao;
-  static SchellingOptions so;
-  static std::int64_t steps = 0;
-  ao.test.episodes = 50;
-  options.add_to(*schelling);
-  ao.add_to(*schelling);
-  schelling->add_option("--from", so.from, "Folder with fixed-alpha1-<task>-s<seed> and fixed-alpha-1-<task>-s<seed> runs")
+  const auto c = std::make_shared<SchellingCommand>();
+  c->command = schelling;
+  c->ao.test.episodes = 50;
+  c->options.add_to(*schelling);
+  c->ao.add_to(*schelling);
+  schelling->add_option("--from", c->so.from, "Folder with fixed-alpha1-<task>-s<seed> and fixed-alpha-1-<task>-s<seed> runs")
       ->check(CLI::ExistingDirectory);
-  schelling->add_option("--seed", so.seed, "Run seed of the two policies")->capture_default_str();
-  schelling->add_option("--steps", steps, "Budget of each policy in agent-steps (default learn.steps)")
+  schelling->add_option("--seed", c->so.seed, "Run seed of the two policies")->capture_default_str();
+  schelling->add_option("--steps", c->steps, "Budget of each policy in agent-steps (default learn.steps)")
       ->check(CLI::PositiveNumber);
-  schelling->callback([&run, schelling] {
-    run = [schelling] {
-      SchellingOptions o = so;
-      std::vector<std::string> overrides = options.all_overrides();
-      if (steps > 0) overrides.push_back("learn.steps=" + std::to_string(steps));
-      o.base = load_run_settings(options.config, overrides);
-      o.test = ao.test;
-      o.planner = ao.planner();
-      o.out = ao.out_or("schelling", o.base.env.task.name);
-      o.invocation = invocation(*schelling);
-      const SchellingResult result = run_schelling(o, stop_on_signal(), true);
-      if (result.complete) std::printf("%s", schelling_csv(result.rows).c_str());
-      report_outcome(result, o.out, "schelling");
-    };
-  });
+  schelling->callback([&run, c] { run = [c] { (*c)(); }; });
+}
+
+/// The flags of `ffr analyze generalize`, and the work it does with them.
+struct GeneralizeCommand {
+  SettingsOptions options;
+  AnalysisOptions ao;
+  PolicyOptions po;
+  std::string train, tests;
+  CLI::App* command = nullptr;
+
+  void operator()() const;
+};
+
+void GeneralizeCommand::operator()() const {
+  GeneralizeOptions o;
+  SettingsOptions each = options;
+  each.task = train;
+  const RunSettings trained = po.run_settings(each);
+  o.train = trained.env;
+  o.policy = po.source(trained.learn);
+  for (const std::string& name : split_list(tests, "--test")) {
+    each.task = name;
+    o.tests.push_back(po.run_settings(each).env);
+  }
+  o.test = ao.test;
+  o.planner = ao.planner();
+  o.out = ao.out_or("generalize", o.train.task.name);
+  o.invocation = invocation(*command);
+  const GeneralizeResult result = run_generalize(o, stop_on_signal(), true);
+  if (result.complete) std::printf("%s", generalize_csv(o.train.task.name, result.rows).c_str());
+  report_outcome(result, o.out, "generalize");
 }
 
 void add_generalize(CLI::App& analyze, Run& run) {
   auto* generalize = analyze.add_subcommand("generalize", "A method's policies trained on one task, tested on others");
-  static SettingsOptions options;
-  static AnalysisOptions ao;
-  static PolicyOptions po;
-  static std::string train, tests;
-  options.add_to(*generalize);
+  const auto c = std::make_shared<GeneralizeCommand>();
+  c->command = generalize;
+  c->options.add_to(*generalize);
   generalize->remove_option(generalize->get_option("--task"));
-  ao.add_to(*generalize);
-  po.add_to(*generalize);
-  generalize->add_option("--train", train, "The task the policies were trained on, e.g. r2t")->required();
-  generalize->add_option("--test", tests, "Comma-separated test tasks with the same number of modules, e.g. r2a,r2phi")
+  c->ao.add_to(*generalize);
+  c->po.add_to(*generalize);
+  generalize->add_option("--train", c->train, "The task the policies were trained on, e.g. r2t")->required();
+  generalize->add_option("--test", c->tests, "Comma-separated test tasks with the same number of modules, e.g. r2a,r2phi")
       ->required();
-  generalize->callback([&run, generalize] {
-    run = [generalize] {
-      GeneralizeOptions o;
-      SettingsOptions each = options;
-      each.task = train;
-      const RunSettings trained = po.run_settings(each);
-      o.train = trained.env;
-      o.policy = po.source(trained.learn);
-      for (const std::string& name : split_list(tests, "--test")) {
-        each.task = name;
-        o.tests.push_back(po.run_settings(each).env);
-      }
-      o.test = ao.test;
-      o.planner = ao.planner();
-      o.out = ao.out_or("generalize", o.train.task.name);
-      o.invocation = invocation(*generalize);
-      const GeneralizeResult result = run_generalize(o, stop_on_signal(), true);
-      if (result.complete) std::printf("%s", generalize_csv(o.train.task.name, result.rows).c_str());
-      report_outcome(result, o.out, "generalize");
-    };
-  });
+  generalize->callback([&run, c] { run = [c] { (*c)(); }; });
+}
+
+/// The flags of `ffr analyze termination`, and the work it does with them.
+struct TerminationCommand {
+  SettingsOptions options;
+  AnalysisOptions ao;
+  PolicyOptions po;
+  TerminationOptions to;
+  CLI::App* command = nullptr;
+
+  void operator()() const;
+};
+
+void TerminationCommand::operator()() const {
+  TerminationOptions o = to;
+  resolve_policy_analysis(o, *command, options, po, ao);
+  const TerminationResult result = run_termination(o, stop_on_signal(), true);
+  if (result.complete) std::printf("%s", termination_csv(result.rows).c_str());
+  report_outcome(result, o.out, "termination");
 }
 
 void add_termination(CLI::App& analyze, Run& run) {
   auto* termination = analyze.add_subcommand("termination", "MC against a fixed termination step, and the distributed criterion");
-  static SettingsOptions options;
-  static AnalysisOptions ao;
-  static PolicyOptions po;
-  static TerminationOptions to;
-  options.add_to(*termination);
-  ao.add_to(*termination);
-  po.add_to(*termination);
-  termination->add_option("--steps-list", to.fixed_steps, "Comma-separated fixed episode lengths in control steps")
+  const auto c = std::make_shared<TerminationCommand>();
+  c->command = termination;
+  c->options.add_to(*termination);
+  c->ao.add_to(*termination);
+  c->po.add_to(*termination);
+  termination->add_option("--steps-list", c->to.fixed_steps, "Comma-separated fixed episode lengths in control steps")
       ->delimiter(',')
       ->capture_default_str();
-  termination->callback([&run, termination] {
-    run = [termination] {
-      TerminationOptions o = to;
-      resolve_policy_analysis(o, *termination, options, po, ao);
-      const TerminationResult result = run_termination(o, stop_on_signal(), true);
-      if (result.complete) std::printf("%s", termination_csv(result.rows).c_str());
-      report_outcome(result, o.out, "termination");
-    };
-  });
+  termination->callback([&run, c] { run = [c] { (*c)(); }; });
+}
+
+/// The flags of `ffr analyze scale`, and the work it does with them.
+struct ScaleCommand {
+  SettingsOptions options;
+  AnalysisOptions ao;
+  PolicyOptions po;
+  ScaleOptions so;
+  CLI::App* command = nullptr;
+
+  void operator()() const;
+};
+
+void ScaleCommand::operator()() const {
+  ScaleOptions o = so;
+  resolve_policy_analysis(o, *command, options, po, ao);
+  const ScaleResult result = run_scale(o, stop_on_signal(), true);
+  if (result.complete) std::printf("%s", scale_csv(result.rows).c_str());
+  report_outcome(result, o.out, "scale");
 }
 
 void add_scale(CLI::App& analyze, Run& run) {
   auto* scale = analyze.add_subcommand("scale", "A method's policies with more or fewer modules, and modules failing or joining");
-  static SettingsOptions options;
-  static AnalysisOptions ao;
-  static PolicyOptions po;
-  static ScaleOptions so;
-  options.add_to(*scale);
-  ao.add_to(*scale);
-  po.add_to(*scale);
+  const auto c = std::make_shared<ScaleCommand>();
+  c->command = scale;
+  c->options.add_to(*scale);
+  c->ao.add_to(*scale);
+  c->po.add_to(*scale);
   // --modules is the list of test sizes here; the policies' size is task.modules (--set).
   scale->remove_option(scale->get_option("--modules"));
-  scale->add_option("--modules", so.modules, "Comma-separated module counts at the start of the test episodes")
+  scale->add_option("--modules", c->so.modules, "Comma-separated module counts at the start of the test episodes")
       ->delimiter(',')
       ->capture_default_str();
-  scale->add_option("--remove", so.remove, "Also test with this many modules failing mid-episode")->check(CLI::NonNegativeNumber);
-  scale->add_option("--add", so.add, "Also test with this many modules joining mid-episode")->check(CLI::NonNegativeNumber);
-  scale->add_option("--at", so.at_step, "Control step of the failure or joining")
+  scale->add_option("--remove", c->so.remove, "Also test with this many modules failing mid-episode")->check(CLI::NonNegativeNumber);
+  scale->add_option("--add", c->so.add, "Also test with this many modules joining mid-episode")->check(CLI::NonNegativeNumber);
+  scale->add_option("--at", c->so.at_step, "Control step of the failure or joining")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  scale->callback([&run, scale] {
-    run = [scale] {
-      ScaleOptions o = so;
-      resolve_policy_analysis(o, *scale, options, po, ao);
-      const ScaleResult result = run_scale(o, stop_on_signal(), true);
-      if (result.complete) std::printf("%s", scale_csv(result.rows).c_str());
-      report_outcome(result, o.out, "scale");
-    };
-  });
+  scale->callback([&run, c] { run = [c] { (*c)(); }; });
 }
 
 }  // namespace

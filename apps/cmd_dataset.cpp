@@ -7,44 +7,54 @@
 #include "plan/execution.hpp"
 
 namespace ffr::cli {
+namespace {
+
+/// The flags of `ffr dataset`, and the work it does with them.
+struct DatasetCommand {
+  SettingsOptions options;
+  PlanOptions plan_options;
+  std::string out;
+  DatasetOptions dataset_options;
+
+  void operator()() const;
+};
+
+void DatasetCommand::operator()() const {
+  // One file holds one observation size, so the tasks share everything but the task.
+  std::vector<EnvSettings> each = options.resolve_each_task();
+  for (EnvSettings& e : each) e = planner_episode_settings(e);
+  const EnvSettings& s = each.front();
+  const PlanSettings p = plan_options.resolve();
+  std::vector<std::shared_ptr<const Task>> task_list;
+  for (const EnvSettings& e : each) task_list.push_back(std::make_shared<const Task>(make_task(e.task, e.world.radius)));
+  PlanningController controller(p);
+  DatasetOptions o = dataset_options;
+  o.planner = p.planner.name;
+  o.attributes = {{"plan_settings", nlohmann::json(p).dump()}, {"optimizer", p.optimizer.name}};
+  const DatasetStats stats = record_dataset(out, task_list, s, controller, o, true);
+  int unsolved = 0;
+  for (const PlanResult& r : controller.plans()) unsolved += r.status == PlanStatus::solved ? 0 : 1;
+  std::printf("planner %s · %d episodes: %d kept (%lld steps), %d dropped for a conflict; %d plans unsolved\n",
+              p.planner.name.c_str(), stats.requested, stats.kept, static_cast<long long>(stats.kept_steps),
+              stats.dropped_conflict, unsolved);
+  std::printf("wrote %s\n", out.c_str());
+}
+
+}  // namespace
 
 void add_dataset(CLI::App& app, Run& run) {
   auto* dataset = app.add_subcommand("dataset", "Record the planner's executed episodes as demonstrations (HDF5)");
-  static SettingsOptions options;
-  static PlanOptions plan_options;
-  static std::string out;
-  static DatasetOptions dataset_options;
-  options.add_to(*dataset);
+  const auto c = std::make_shared<DatasetCommand>();
+  c->options.add_to(*dataset);
   dataset->get_option("--task")->description("Comma-separated tasks, e.g. r2t,r2a,r2phi");
-  plan_options.add_to(*dataset);
-  dataset->add_option("--episodes", dataset_options.episodes, "Episodes per task")
+  c->plan_options.add_to(*dataset);
+  dataset->add_option("--episodes", c->dataset_options.episodes, "Episodes per task")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
-  dataset->add_option("--seed", dataset_options.seed, "Run seed (episode e of task k uses a seed derived from it)")
+  dataset->add_option("--seed", c->dataset_options.seed, "Run seed (episode e of task k uses a seed derived from it)")
       ->capture_default_str();
-  dataset->add_option("--out", out, "HDF5 file to write (atomically)")->required();
-  dataset->callback([&run] {
-    run = [] {
-      // One file holds one observation size, so the tasks share everything but the task.
-      std::vector<EnvSettings> each = options.resolve_each_task();
-      for (EnvSettings& e : each) e = planner_episode_settings(e);
-      const EnvSettings& s = each.front();
-      const PlanSettings p = plan_options.resolve();
-      std::vector<std::shared_ptr<const Task>> task_list;
-      for (const EnvSettings& e : each) task_list.push_back(std::make_shared<const Task>(make_task(e.task, e.world.radius)));
-      PlanningController controller(p);
-      DatasetOptions o = dataset_options;
-      o.planner = p.planner.name;
-      o.attributes = {{"plan_settings", nlohmann::json(p).dump()}, {"optimizer", p.optimizer.name}};
-      const DatasetStats stats = record_dataset(out, task_list, s, controller, o, true);
-      int unsolved = 0;
-      for (const PlanResult& r : controller.plans()) unsolved += r.status == PlanStatus::solved ? 0 : 1;
-      std::printf("planner %s · %d episodes: %d kept (%lld steps), %d dropped for a conflict; %d plans unsolved\n",
-                  p.planner.name.c_str(), stats.requested, stats.kept, static_cast<long long>(stats.kept_steps),
-                  stats.dropped_conflict, unsolved);
-      std::printf("wrote %s\n", out.c_str());
-    };
-  });
+  dataset->add_option("--out", c->out, "HDF5 file to write (atomically)")->required();
+  dataset->callback([&run, c] { run = [c] { (*c)(); }; });
 }
 
 }  // namespace ffr::cli

@@ -2,41 +2,48 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/rollout.hpp"
-#include "env/run_info.hpp"
 #include "commands.hpp"
-#include "env/file_io.hpp"
+#include "core/file_io.hpp"
 
 namespace ffr::cli {
+namespace {
+
+/// The flags of `ffr rollout`, and the work it does with them.
+struct RolloutCommand {
+  SettingsOptions options;
+  std::string controller = "greedy", out;
+  RolloutOptions ro;
+
+  void operator()() const;
+};
+
+void RolloutCommand::operator()() const {
+  const EnvSettings s = options.resolve();
+  auto c = make_controller(controller);
+  if (!out.empty()) ensure_writable_dir(out);
+  auto task = std::make_shared<const Task>(make_task(s.task, s.world.radius));
+  RolloutOptions opts = ro;
+  opts.record = !out.empty();
+  const RolloutResult result = run_rollout(task, s, *c, opts, true);
+  std::printf("task %s · controller %s · seed %llu\n%s", task->name.c_str(), controller.c_str(),
+              static_cast<unsigned long long>(ro.seed), summary_table(result.summary).c_str());
+  if (out.empty()) return;
+  write_rollout(out, result, "rollout", s,
+                {{"controller", controller}, {"episodes", ro.episodes}, {"seed", ro.seed}});
+  std::printf("wrote %s/{settings.json,metrics.csv,summary.json,episodes/}\n", out.c_str());
+}
+
+}  // namespace
 
 void add_rollout(CLI::App& app, Run& run) {
   auto* rollout = app.add_subcommand("rollout", "Run episodes with a controller and score them");
-  static SettingsOptions options;
-  static std::string controller = "greedy", out;
-  static RolloutOptions ro;
-  options.add_to(*rollout);
-  rollout->add_option("--controller", controller, "greedy, random or idle")->capture_default_str();
-  rollout->add_option("--episodes", ro.episodes, "Episodes")->check(CLI::Range(1, 100000))->capture_default_str();
-  rollout->add_option("--seed", ro.seed, "Run seed (episode e uses a seed derived from it)")->capture_default_str();
-  rollout->add_option("--out", out, "Output folder for metrics, summary and episode records");
-  rollout->callback([&run] {
-    run = [] {
-      const EnvSettings s = options.resolve();
-      auto c = make_controller(controller);
-      if (!out.empty()) ensure_writable_dir(out);
-      auto task = std::make_shared<const Task>(make_task(s.task, s.world.radius));
-      RolloutOptions opts = ro;
-      opts.record = !out.empty();
-      const RolloutResult result = run_rollout(task, s, *c, opts, true);
-      std::printf("task %s · controller %s · seed %llu\n%s", task->name.c_str(), controller.c_str(),
-                  static_cast<unsigned long long>(ro.seed), summary_table(result.summary).c_str());
-      if (out.empty()) return;
-      nlohmann::json manifest = {{"command", "rollout"}, {"controller", controller}, {"episodes", ro.episodes},
-                                 {"seed", ro.seed},      {"settings", s},           {"versions", versions_json()},
-                                 {"created", utc_timestamp()}};
-      write_rollout(out, result, manifest);
-      std::printf("wrote %s/{settings.json,metrics.csv,summary.json,episodes/}\n", out.c_str());
-    };
-  });
+  const auto c = std::make_shared<RolloutCommand>();
+  c->options.add_to(*rollout);
+  rollout->add_option("--controller", c->controller, "greedy, random or idle")->capture_default_str();
+  rollout->add_option("--episodes", c->ro.episodes, "Episodes")->check(CLI::Range(1, 100000))->capture_default_str();
+  rollout->add_option("--seed", c->ro.seed, "Run seed (episode e uses a seed derived from it)")->capture_default_str();
+  rollout->add_option("--out", c->out, "Output folder for metrics, summary and episode records");
+  rollout->callback([&run, c] { run = [c] { (*c)(); }; });
 }
 
 }  // namespace ffr::cli

@@ -41,31 +41,37 @@ void add_shapes(CLI::App& app, Run& run) {
   });
 
   auto* show = shapes->add_subcommand("show", "Print a shape's modules and links");
-  static std::string show_shape;
-  static int show_modules = 12;
-  show->add_option("shape", show_shape, "Built-in name or shape file")->required();
-  show->add_option("--modules", show_modules, "Modules (built-ins)")->check(CLI::Range(1, 64));
-  show->callback([&run] { run = [] { print_summary(resolve_shape(show_shape, show_modules)); }; });
+  struct ShowFlags {
+    std::string shape;
+    int modules = 12;
+  };
+  const auto sf = std::make_shared<ShowFlags>();
+  show->add_option("shape", sf->shape, "Built-in name or shape file")->required();
+  show->add_option("--modules", sf->modules, "Modules (built-ins)")->check(CLI::Range(1, 64));
+  show->callback([&run, sf] { run = [sf] { print_summary(resolve_shape(sf->shape, sf->modules)); }; });
 
   auto* generate = shapes->add_subcommand("generate", "Write a built-in shape to a shape file");
-  static std::string gen_shape, gen_out;
-  static int gen_modules = 12;
-  generate->add_option("shape", gen_shape, "Built-in name")->required();
-  generate->add_option("--modules", gen_modules, "Modules")->check(CLI::Range(1, 64));
-  generate->add_option("--out", gen_out, "Output shape file (.json)")->required();
-  generate->callback([&run] {
-    run = [] {
-      save_configuration(make_builtin_shape(gen_shape, gen_modules), gen_out);
-      std::printf("wrote %s (%s, %d modules)\n", gen_out.c_str(), gen_shape.c_str(), gen_modules);
+  struct GenerateFlags {
+    std::string shape, out;
+    int modules = 12;
+  };
+  const auto gf = std::make_shared<GenerateFlags>();
+  generate->add_option("shape", gf->shape, "Built-in name")->required();
+  generate->add_option("--modules", gf->modules, "Modules")->check(CLI::Range(1, 64));
+  generate->add_option("--out", gf->out, "Output shape file (.json)")->required();
+  generate->callback([&run, gf] {
+    run = [gf] {
+      save_configuration(make_builtin_shape(gf->shape, gf->modules), gf->out);
+      std::printf("wrote %s (%s, %d modules)\n", gf->out.c_str(), gf->shape.c_str(), gf->modules);
     };
   });
 
   auto* check = shapes->add_subcommand("validate", "Check shape files against the validity rules");
-  static std::vector<std::string> files;
-  check->add_option("files", files, "Shape files")->required();
-  check->callback([&run] {
-    run = [] {
-      for (const std::string& file : files) {
+  const auto files = std::make_shared<std::vector<std::string>>();
+  check->add_option("files", *files, "Shape files")->required();
+  check->callback([&run, files] {
+    run = [files] {
+      for (const std::string& file : *files) {
         const Configuration c = load_configuration(file);
         std::printf("%s: valid (%d modules, %d links)\n", file.c_str(), c.size(),
                     LinkGraph::from_parents(c.parents).edge_count());

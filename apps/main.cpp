@@ -3,7 +3,7 @@
 
 #include "analysis/process_group.hpp"
 #include "commands.hpp"
-#include "env/error.hpp"
+#include "core/error.hpp"
 #include "ffr/build_info.hpp"
 
 int main(int argc, char** argv) {

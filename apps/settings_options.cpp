@@ -1,8 +1,8 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "env/error.hpp"
-#include "env/file_io.hpp"
+#include "core/error.hpp"
+#include "core/file_io.hpp"
 
 namespace ffr::cli {
 

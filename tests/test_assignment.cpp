@@ -8,7 +8,7 @@
 #include <random>
 
 #include "env/assignment.hpp"
-#include "env/error.hpp"
+#include "core/error.hpp"
 
 namespace ffr {
 namespace {

@@ -8,7 +8,7 @@
 
 #include "env/batch_env.hpp"
 #include "env/env.hpp"
-#include "env/error.hpp"
+#include "core/error.hpp"
 #include "env/rng.hpp"
 #include "env/task.hpp"
 

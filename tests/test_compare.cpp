@@ -6,7 +6,7 @@
 #include <filesystem>
 
 #include "analysis/compare.hpp"
-#include "env/error.hpp"
+#include "core/error.hpp"
 #include "learn/trainer.hpp"
 
 #include "scratch.hpp"

@@ -7,7 +7,7 @@
 
 #include "env/conflicts.hpp"
 #include "env/env.hpp"
-#include "env/error.hpp"
+#include "core/error.hpp"
 #include "env/graph.hpp"
 #include "env/task.hpp"
 

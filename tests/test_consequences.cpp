@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "env/env.hpp"
-#include "env/error.hpp"
+#include "core/error.hpp"
 #include "scripted_env.hpp"
 
 namespace {
@@ -58,8 +58,10 @@ TEST(Consequences, ImpactThatBreaksALatchIsChargedToTheHitter) {
       << "every conflict is the striker's: none is charged to a module whose latch broke";
   EXPECT_EQ(env.conflict_causes(), module_bit(kStriker));
 
-  // The same strike with latches that hold: a collision, no break, no disintegration.
-  Env strong(striker_task(), quiet());
+  // The same strike with latches that never break: a collision, no disintegration.
+  EnvSettings unbreakable = quiet();
+  unbreakable.faults.latch_break_force = 0.0;
+  Env strong(striker_task(), unbreakable);
   strong.reset(1);
   for (int t = 0; t < 15; ++t) strong.step(strike(strong));
   EXPECT_GE(events_of(strong, ConflictKind::collision, kStriker), 1);

@@ -15,7 +15,7 @@
 #include "analysis/dataset.hpp"
 #include "env/controller.hpp"
 #include "env/env.hpp"
-#include "env/error.hpp"
+#include "core/error.hpp"
 #include "env/rng.hpp"
 #include "env/task.hpp"
 

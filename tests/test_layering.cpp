@@ -1,7 +1,8 @@
-// The layers of docs/architecture.md hold: apps → analysis → {learn, plan, render} → env,
-// no include goes back up, and the heavy third-party libraries stay in their layers (env
-// never sees torch, OMPL, NLopt or cairo; plan never sees torch). Read from the source
-// tree, so a new include that breaks the layering fails here, not in review.
+// The layers of docs/architecture.md hold: apps → analysis → {learn, plan, render} → env
+// → core, no include goes back up, and the heavy third-party libraries stay in their
+// layers (core sees none of them; env never sees torch, OMPL, NLopt or cairo; plan never
+// sees torch). Read from the source tree, so a new include that breaks the layering fails
+// here, not in review.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -22,11 +23,12 @@ struct Layer {
 
 const std::map<std::string, Layer>& layers() {
   static const std::map<std::string, Layer> all = {
-      {"env", {{"env", "ffr"}, {"torch", "ompl", "nlopt", "cairo", "H5", "hdf5", "mpi"}}},
-      {"learn", {{"env", "learn", "ffr"}, {"box2d", "ompl", "nlopt", "cairo", "H5", "hdf5", "mpi"}}},
-      {"plan", {{"env", "plan", "ffr"}, {"box2d", "torch", "cairo", "H5", "hdf5", "mpi"}}},
-      {"render", {{"env", "render", "ffr"}, {"box2d", "torch", "ompl", "nlopt", "H5", "hdf5", "mpi"}}},
-      {"analysis", {{"env", "learn", "plan", "render", "analysis", "ffr"}, {"box2d"}}},
+      {"core", {{"core", "ffr"}, {"box2d", "torch", "ompl", "nlopt", "cairo", "H5", "hdf5", "mpi"}}},
+      {"env", {{"core", "env", "ffr"}, {"torch", "ompl", "nlopt", "cairo", "H5", "hdf5", "mpi"}}},
+      {"learn", {{"core", "env", "learn", "ffr"}, {"box2d", "ompl", "nlopt", "cairo", "H5", "hdf5", "mpi"}}},
+      {"plan", {{"core", "env", "plan", "ffr"}, {"box2d", "torch", "cairo", "H5", "hdf5", "mpi"}}},
+      {"render", {{"core", "env", "render", "ffr"}, {"box2d", "torch", "ompl", "nlopt", "H5", "hdf5", "mpi"}}},
+      {"analysis", {{"core", "env", "learn", "plan", "render", "analysis", "ffr"}, {"box2d"}}},
   };
   return all;
 }

@@ -19,8 +19,8 @@
 #include "analysis/sweep_alpha.hpp"
 #include "analysis/termination_analysis.hpp"
 #include "env/env.hpp"
-#include "env/error.hpp"
-#include "env/file_io.hpp"
+#include "core/error.hpp"
+#include "core/file_io.hpp"
 #include "env/observation.hpp"
 #include "learn/trainer.hpp"
 

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "env/error.hpp"
+#include "core/error.hpp"
 #include "learn/gae.hpp"
 #include "learn/learn_settings.hpp"
 #include "learn/method.hpp"
@@ -154,6 +154,27 @@ TEST(LearnSettings, RetiredHorizonIsAcceptedAndDropped) {
   // Any other unknown learner key is still an error naming it.
   old["learn"]["horizon_typo"] = 1;
   EXPECT_THROW(run_settings_from_json(old), Error);
+}
+
+TEST(LearnSettings, NamedChoicesParseOnceAndUnknownNamesAreRefusedByName) {
+  EXPECT_EQ(parse_algorithm("fixed-alpha"), Algorithm::fixed_alpha);
+  EXPECT_EQ(parse_algorithm("mfppo"), Algorithm::mfppo);
+  EXPECT_EQ(parse_meta_estimator("auto"), MetaEstimator::automatic);
+  EXPECT_EQ(parse_meta_estimator("exact"), MetaEstimator::exact);
+  const auto message = [](const auto& parse) {
+    try {
+      parse();
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message([] { parse_algorithm("APPO"); }).find("unknown algorithm 'APPO'"), std::string::npos);
+  EXPECT_NE(message([] { parse_meta_estimator("exakt"); }).find("learn.meta_estimator"), std::string::npos);
+  LearnSettings s;
+  s.algo = "ppo";
+  EXPECT_NE(message([&] { validate(s); }).find("'ppo'"), std::string::npos);
+  EXPECT_NE(message([&] { make_method(s, 2); }).find("'ppo'"), std::string::npos);
 }
 
 }  // namespace

@@ -6,7 +6,7 @@
 #include <fstream>
 
 #include "analysis/rollout.hpp"
-#include "env/error.hpp"
+#include "core/error.hpp"
 #include "env/observation.hpp"
 #include "learn/policy.hpp"
 #include "learn/trainer.hpp"

@@ -6,7 +6,7 @@
 
 #include "analysis/rollout.hpp"
 #include "analysis/warm_start.hpp"
-#include "env/error.hpp"
+#include "core/error.hpp"
 #include "env/observation.hpp"
 #include "learn/policy.hpp"
 

@@ -10,7 +10,7 @@
 
 #include "env/controller.hpp"
 #include "env/env.hpp"
-#include "env/error.hpp"
+#include "core/error.hpp"
 #include "env/module_change.hpp"
 #include "env/task.hpp"
 

@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "env/env.hpp"
-#include "env/error.hpp"
+#include "core/error.hpp"
 #include "env/observation.hpp"
 #include "env/shapes.hpp"
 #include "env/task.hpp"

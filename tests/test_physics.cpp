@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <memory>
 #include <numbers>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -118,34 +119,60 @@ bool check_invariants(const Env& env, Worst& worst, const std::string& where) {
 /// structures that modules drag around and squeeze.
 enum class LinkMode { uniform, sticky };
 
+/// Random actions from the controller's own stream, so that a run depends only on its seed.
+class RandomLinkController final : public Controller {
+ public:
+  RandomLinkController(LinkMode mode, std::uint64_t seed) : mode_(mode), rng_(mix_seed(seed)) {}
+  void act(const Env& env, std::span<float> actions) override {
+    for (int i = 0; i < env.size(); ++i) {
+      actions[3 * i] = static_cast<float>(uniform(rng_, -1.0, 1.0));
+      actions[3 * i + 1] = static_cast<float>(uniform(rng_, -1.0, 1.0));
+      if (mode_ == LinkMode::uniform) {
+        actions[3 * i + 2] = static_cast<float>(uniform(rng_, -1.0, 1.0));
+      } else {
+        const double u = uniform(rng_, 0.0, 1.0);
+        actions[3 * i + 2] = u < 0.10 ? 1.0f : u < 0.12 ? -1.0f : 0.0f;
+      }
+    }
+  }
+
+ private:
+  LinkMode mode_;
+  Rng rng_;
+};
+
+/// Plays `steps` control steps of `controller`, episode e reset with episode_seed(seed, 0, e),
+/// checking the invariants at every reset and after every step; stops at the first violation.
+void play_checked(Env& env, Controller& controller, long steps, std::uint64_t seed, Worst& worst,
+                  const std::string& name) {
+  std::vector<float> actions(static_cast<std::size_t>(env.size()) * Env::kActionSize);
+  std::uint64_t episode = 0;
+  const auto begin = [&] {
+    const std::uint64_t s = episode_seed(seed, 0, episode);
+    env.reset(s);
+    controller.begin_episode(env, s);
+  };
+  begin();
+  if (!check_invariants(env, worst, name + " at reset")) return;
+  for (long t = 0; t < steps; ++t) {
+    controller.act(env, actions);
+    env.step(actions);
+    if (!check_invariants(env, worst, name + " step " + std::to_string(t))) return;
+    if (env.done()) {
+      ++episode;
+      begin();
+    }
+  }
+}
+
 void run_random(const std::string& start_shape, int n, long steps, LinkMode mode, std::uint64_t seed,
                 Worst& worst) {
   const std::string target_shape = start_shape == "triangle" ? "rectangle" : "triangle";
   auto task = std::make_shared<Task>(make_task(start_shape + "->" + target_shape, make_builtin_shape(start_shape, n),
                                                make_builtin_shape(target_shape, n), true));
-  const EnvSettings settings = long_run_settings();
-  Env env(task, settings);
-  Rng rng(mix_seed(seed));
-  std::vector<float> actions(static_cast<std::size_t>(n) * Env::kActionSize);
-  std::uint64_t episode = 0;
-  env.reset(episode_seed(seed, 0, episode));
-  const std::string name = start_shape + " N=" + std::to_string(n);
-  if (!check_invariants(env, worst, name + " at reset")) return;
-  for (long t = 0; t < steps; ++t) {
-    for (int i = 0; i < n; ++i) {
-      actions[3 * i] = static_cast<float>(uniform(rng, -1.0, 1.0));
-      actions[3 * i + 1] = static_cast<float>(uniform(rng, -1.0, 1.0));
-      if (mode == LinkMode::uniform) {
-        actions[3 * i + 2] = static_cast<float>(uniform(rng, -1.0, 1.0));
-      } else {
-        const double u = uniform(rng, 0.0, 1.0);
-        actions[3 * i + 2] = u < 0.10 ? 1.0f : u < 0.12 ? -1.0f : 0.0f;
-      }
-    }
-    env.step(actions);
-    if (!check_invariants(env, worst, name + " step " + std::to_string(t))) return;
-    if (env.done()) env.reset(episode_seed(seed, 0, ++episode));
-  }
+  Env env(task, long_run_settings());
+  RandomLinkController controller(mode, seed);
+  play_checked(env, controller, steps, seed, worst, start_shape + " N=" + std::to_string(n));
 }
 
 void report(const char* what, const Worst& w) {
@@ -187,19 +214,9 @@ TEST(PhysicsInvariants, RandomControllerKeepsInvariants) {
   auto task = std::make_shared<Task>(make_task(settings.task, settings.world.radius));
   Env env(task, settings);
   RandomController controller;
-  env.reset(17);
-  controller.begin_episode(env, 17);
-  std::vector<float> actions(static_cast<std::size_t>(env.size()) * Env::kActionSize);
   Worst worst;
-  for (int t = 0; t < 1000; ++t) {
-    controller.act(env, actions);
-    env.step(actions);
-    ASSERT_TRUE(check_invariants(env, worst, "r2phi random step " + std::to_string(t)));
-    if (env.done()) {
-      env.reset(18 + t);
-      controller.begin_episode(env, 18 + t);
-    }
-  }
+  play_checked(env, controller, 1000, 17, worst, "r2phi random");
+  EXPECT_EQ(worst.steps, 1001);
 }
 
 TEST(PhysicsInvariants, ModulesThatLetGoStillCollide) {

@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "env/error.hpp"
+#include "core/error.hpp"
 #include "plan/plan_settings.hpp"
 
 namespace ffr {

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "env/error.hpp"
+#include "core/error.hpp"
 #include "render/colours.hpp"
 #include "render/gif_writer.hpp"
 #include "render/render.hpp"

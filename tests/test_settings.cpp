@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "env/error.hpp"
+#include "core/error.hpp"
 #include "env/settings.hpp"
 
 namespace ffr {

@@ -8,8 +8,8 @@
 #include <numbers>
 #include <string>
 
-#include "env/error.hpp"
-#include "env/file_io.hpp"
+#include "core/error.hpp"
+#include "core/file_io.hpp"
 #include "env/shape_io.hpp"
 #include "env/shapes.hpp"
 #include "scratch.hpp"

@@ -8,7 +8,7 @@
 #include <map>
 #include <string>
 
-#include "env/error.hpp"
+#include "core/error.hpp"
 #include "env/graph.hpp"
 #include "env/shape_io.hpp"
 #include "env/shapes.hpp"

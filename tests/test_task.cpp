@@ -7,7 +7,7 @@
 #include <numeric>
 #include <string>
 
-#include "env/error.hpp"
+#include "core/error.hpp"
 #include "env/shape_io.hpp"
 #include "env/shapes.hpp"
 #include "env/task.hpp"

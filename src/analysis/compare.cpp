@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <sstream>
 
-#include "env/error.hpp"
-#include "env/file_io.hpp"
+#include "core/error.hpp"
+#include "core/file_io.hpp"
 
 namespace ffr {
 namespace {

@@ -10,11 +10,12 @@
 #include <fstream>
 
 #include "analysis/hdf5_file.hpp"
-#include "env/error.hpp"
+#include "core/error.hpp"
+#include "env/env.hpp"
 #include "env/observation.hpp"
-#include "env/progress.hpp"
+#include "core/progress.hpp"
 #include "env/rng.hpp"
-#include "env/run_info.hpp"
+#include "core/run_info.hpp"
 
 namespace ffr {
 namespace {
@@ -35,18 +36,18 @@ DemoEpisode play(Env& env, Controller& controller, std::uint64_t seed, std::vect
   episode.modules = n;
   episode.obs_size = env.observation_size();
   episode.seed = seed;
-  env.reset(seed);
-  controller.begin_episode(env, seed);
-  while (!env.done()) {
-    episode.obs.insert(episode.obs.end(), env.observations().begin(), env.observations().end());
-    controller.act(env, actions);
-    episode.actions.insert(episode.actions.end(), actions.begin(), actions.end());
-    env.step(actions);
-    episode.rewards.insert(episode.rewards.end(), env.rewards().begin(), env.rewards().end());
-    const ModuleMask stopped = env.done() ? ~ModuleMask{0} : env.terminated_modules();
+  EpisodeHooks hooks;
+  hooks.before_step = [&](const Env& e, std::span<const float> chosen) {
+    episode.obs.insert(episode.obs.end(), e.observations().begin(), e.observations().end());
+    episode.actions.insert(episode.actions.end(), chosen.begin(), chosen.end());
+  };
+  hooks.after_step = [&](const Env& e) {
+    episode.rewards.insert(episode.rewards.end(), e.rewards().begin(), e.rewards().end());
+    const ModuleMask stopped = e.done() ? ~ModuleMask{0} : e.terminated_modules();
     for (int i = 0; i < n; ++i) episode.dones.push_back((stopped & module_bit(i)) != 0 ? 1 : 0);
     ++episode.steps;
-  }
+  };
+  run_episode(env, controller, seed, actions, hooks);
   episode.truncated = env.truncated();
   episode.congruence = env.metrics().congruence;
   return episode;

@@ -11,15 +11,15 @@
 
 #include "analysis/planning_controller.hpp"
 #include "analysis/process_group.hpp"
+#include "analysis/training_run.hpp"
 #include "plan/execution.hpp"
-#include "env/error.hpp"
-#include "env/file_io.hpp"
+#include "core/error.hpp"
+#include "core/file_io.hpp"
 #include "env/observation.hpp"
-#include "env/progress.hpp"
-#include "env/run_info.hpp"
+#include "core/progress.hpp"
+#include "core/run_info.hpp"
 #include "learn/checkpoint.hpp"
 #include "learn/policy.hpp"
-#include "learn/trainer.hpp"
 
 namespace ffr {
 namespace {
@@ -147,7 +147,7 @@ AnalysisOutcome Experiment::unfinished() const {
 
 bool Experiment::ensure_trained(const RunRequest& run) {
   if (!fs::exists(checkpoint_file(run.dir))) {
-    return train(run.dir, run.seed, std::make_unique<Trainer>(run.settings, run.seed, run.dir), false);
+    return train(run.dir, run.seed, &run.settings);
   }
   const CheckpointInfo info = read_info(run.dir);
   // Read back through the settings reader, so that a run written before a setting existed
@@ -168,7 +168,7 @@ bool Experiment::ensure_trained(const RunRequest& run) {
     record_run(run.dir, run.seed, "reused");
     return true;
   }
-  return train(run.dir, run.seed, Trainer::resume(run.dir), true);
+  return train(run.dir, run.seed, nullptr);
 }
 
 std::vector<std::string> Experiment::method_policies(const PolicySource& source, const EnvSettings& env) {
@@ -186,10 +186,10 @@ std::vector<std::string> Experiment::method_policies(const PolicySource& source,
     const std::string dir = dirs.emplace_back(policy_dir(source.policies, source.method, env.task.name, seed));
     bool finished = true;
     if (!fs::exists(checkpoint_file(dir))) {
-      finished = train(dir, seed, std::make_unique<Trainer>(settings, seed, dir), false);
+      finished = train(dir, seed, &settings);
     } else if (const CheckpointInfo info = read_info(dir);
                source.train_missing && info.agent_steps < run_settings_from_json(info.settings).learn.steps) {
-      finished = train(dir, seed, Trainer::resume(dir), true);
+      finished = train(dir, seed, nullptr);
     } else {
       use_policy(dir);
     }
@@ -326,9 +326,12 @@ void Experiment::note(const std::string& line) const {
   std::fprintf(stderr, "%s\n", line.c_str());
 }
 
-bool Experiment::train(const std::string& dir, std::uint64_t seed, std::unique_ptr<Trainer> trainer, bool resumed) {
-  note((resumed ? "resuming " : "training ") + dir);
-  const bool finished = trainer->run(stop_, show_progress_);
+bool Experiment::train(const std::string& dir, std::uint64_t seed, const RunSettings* settings) {
+  const bool resumed = settings == nullptr;
+  if (!resumed) note("training " + dir);
+  const bool finished = (resumed ? resume_run(dir, stop_, show_progress_)
+                                 : train_new_run(*settings, seed, dir, stop_, show_progress_))
+                            .finished;
   ++(resumed ? counts_.resumed : counts_.trained);
   record_run(dir, seed, std::string(resumed ? "resumed" : "trained") + (finished ? "" : ", interrupted"));
   return finished;

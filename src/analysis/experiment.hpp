@@ -20,7 +20,6 @@
 namespace ffr {
 
 class PolicyController;
-class Trainer;
 
 /// A training run an analysis owns: trained into `dir` with exactly these settings and seed.
 struct RunRequest {
@@ -161,7 +160,8 @@ class Experiment {
  private:
   /// <out>/evaluations/<name>-<task>-n<modules>[-<change>].json: a reference's cache file.
   std::string reference_file(const std::string& name, const Task& task, const ModuleChange& change = {}) const;
-  bool train(const std::string& dir, std::uint64_t seed, std::unique_ptr<Trainer> trainer, bool resumed);
+  /// Trains the run in `dir`: a new one with `settings`, or (null) the one saved there.
+  bool train(const std::string& dir, std::uint64_t seed, const RunSettings* settings);
   void record_run(const std::string& dir, std::uint64_t seed, const std::string& status);
 
   std::string out_, invocation_;

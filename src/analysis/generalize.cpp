@@ -3,7 +3,7 @@
 #include <sstream>
 #include <utility>
 
-#include "env/error.hpp"
+#include "core/error.hpp"
 
 namespace ffr {
 namespace {

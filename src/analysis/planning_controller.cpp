@@ -1,5 +1,7 @@
 #include "analysis/planning_controller.hpp"
 
+#include "env/env.hpp"
+
 #include <algorithm>
 
 namespace ffr {

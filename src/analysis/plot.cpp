@@ -11,8 +11,8 @@
 #include <iterator>
 #include <sstream>
 
-#include "env/error.hpp"
-#include "env/file_io.hpp"
+#include "core/error.hpp"
+#include "core/file_io.hpp"
 
 extern char** environ;
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "env/error.hpp"
+#include "core/error.hpp"
 
 namespace ffr {
 

@@ -3,7 +3,7 @@
 #include <set>
 #include <sstream>
 
-#include "env/error.hpp"
+#include "core/error.hpp"
 
 namespace ffr {
 namespace {

@@ -6,9 +6,10 @@
 #include <sstream>
 
 #include "analysis/planning_controller.hpp"
+#include "env/env.hpp"
 #include "plan/execution.hpp"
-#include "env/error.hpp"
-#include "env/progress.hpp"
+#include "core/error.hpp"
+#include "core/progress.hpp"
 #include "learn/policy.hpp"
 
 namespace ffr {
@@ -20,13 +21,11 @@ namespace fs = std::filesystem;
 std::vector<double> episode_returns(Env& env, Controller& controller, std::uint64_t seed) {
   std::vector<float> actions(static_cast<std::size_t>(env.size()) * Env::kActionSize);
   std::vector<double> returns(static_cast<std::size_t>(env.size()), 0.0);
-  env.reset(seed);
-  controller.begin_episode(env, seed);
-  while (!env.done()) {
-    controller.act(env, actions);
-    env.step(actions);
-    for (std::size_t i = 0; i < returns.size(); ++i) returns[i] += env.rewards()[i];
-  }
+  EpisodeHooks hooks;
+  hooks.after_step = [&](const Env& e) {
+    for (std::size_t i = 0; i < returns.size(); ++i) returns[i] += e.rewards()[i];
+  };
+  run_episode(env, controller, seed, actions, hooks);
   return returns;
 }
 

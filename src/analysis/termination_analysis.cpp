@@ -5,7 +5,7 @@
 #include <set>
 #include <sstream>
 
-#include "env/error.hpp"
+#include "core/error.hpp"
 
 namespace ffr {
 namespace {

@@ -1,7 +1,7 @@
 #include "analysis/warm_start.hpp"
 
 #include "env/env.hpp"
-#include "env/error.hpp"
+#include "core/error.hpp"
 
 namespace ffr {
 

@@ -5,7 +5,7 @@
 #include <limits>
 #include <string>
 
-#include "env/error.hpp"
+#include "core/error.hpp"
 
 namespace ffr {
 

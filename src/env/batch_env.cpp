@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <array>
 
-#include "env/error.hpp"
+#include "core/error.hpp"
 #include "env/observation.hpp"
 
 namespace ffr {

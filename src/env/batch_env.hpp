@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "env/env.hpp"
-#include "env/thread_pool.hpp"
+#include "core/thread_pool.hpp"
 
 namespace ffr {
 

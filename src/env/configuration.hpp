@@ -1,17 +1,14 @@
 #pragma once
-#include <Eigen/Core>
 #include <optional>
 #include <string>
 #include <vector>
 
-namespace ffr {
+#include "core/types.hpp"
 
-using Vec2 = Eigen::Vector2d;
+namespace ffr {
 
 /// Parent index of a module whose connector is free.
 inline constexpr int kNoParent = -1;
-/// Largest number of modules a configuration may have: module sets are 64-bit masks.
-inline constexpr int kMaxModules = 64;
 
 /// A configuration x = (P, parent) of SPEC §2: module centres and, for each module, the
 /// module its connector is latched to (kNoParent when free).

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <string>
 
-#include "env/error.hpp"
+#include "core/error.hpp"
 
 namespace ffr {
 

@@ -4,16 +4,20 @@
 #include <array>
 #include <string>
 
-#include "env/error.hpp"
+#include "core/error.hpp"
+#include "env/env.hpp"
 
 namespace ffr {
 
-void run_episode(Env& env, Controller& controller, std::uint64_t seed, std::span<float> actions) {
+void run_episode(Env& env, Controller& controller, std::uint64_t seed, std::span<float> actions,
+                 const EpisodeHooks& hooks) {
   env.reset(seed);
   controller.begin_episode(env, seed);
-  while (!env.done()) {
+  while (!env.done() && (hooks.stop_at_step < 0 || env.step_count() < hooks.stop_at_step)) {
     controller.act(env, actions);
+    if (hooks.before_step) hooks.before_step(env, actions);
     env.step(actions);
+    if (hooks.after_step) hooks.after_step(env);
   }
 }
 

@@ -1,12 +1,16 @@
 #pragma once
+#include <cstdint>
+#include <functional>
 #include <memory>
 #include <span>
 #include <string>
 #include <string_view>
 
-#include "env/env.hpp"
+#include "env/rng.hpp"
 
 namespace ffr {
+
+class Env;
 
 /// Anything that chooses all modules' actions from an environment's state: a scripted
 /// controller, a learned policy or a plan's tracking controller.
@@ -19,9 +23,22 @@ class Controller {
   virtual void act(const Env& env, std::span<float> actions) = 0;
 };
 
+/// What a caller of run_episode sees of each step, and where the episode stops.
+struct EpisodeHooks {
+  /// Before each step, with the actions the controller chose for it.
+  std::function<void(const Env&, std::span<const float> actions)> before_step;
+  /// After each step.
+  std::function<void(const Env&)> after_step;
+  /// Stop once env.step_count() reaches this, the episode unfinished; -1 plays it to its end.
+  int stop_at_step = -1;
+};
+
 /// Plays one episode: env.reset(seed), controller.begin_episode, then act and step until
-/// the episode ends. `actions` is the caller's N x 3 scratch buffer.
-void run_episode(Env& env, Controller& controller, std::uint64_t seed, std::span<float> actions);
+/// the episode ends (or reaches hooks.stop_at_step). `actions` is the caller's N x 3
+/// scratch buffer. The one episode loop: rollouts, datasets, analyses and plan execution
+/// all play their episodes through it.
+void run_episode(Env& env, Controller& controller, std::uint64_t seed, std::span<float> actions,
+                 const EpisodeHooks& hooks = {});
 
 /// Scripted baseline: drive towards the goal with a speed profile that stops on it,
 /// latch (or switch) onto the target parent when touching it. Needs no learning.

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <string>
 
-#include "env/error.hpp"
+#include "core/error.hpp"
 #include "env/observation.hpp"
 #include "env/reward.hpp"
 
@@ -12,6 +12,7 @@ namespace ffr {
 Env::Env(std::shared_ptr<const Task> task, const EnvSettings& settings)
     : task_(std::move(task)),
       settings_(settings),
+      termination_mode_(parse_termination_mode(settings.episode.termination)),
       observation_size_(ffr::observation_size(settings.observation)) {
   const int n = size();
   if (settings_.faults.dead_motor_module >= n) {
@@ -155,14 +156,13 @@ void Env::step(std::span<const float> actions) {
   const ModuleMask complete = complete_modules(positions_, links(), *task_, settings_.episode.tau);
   completion_.update(step_, complete);
 
-  const std::string& mode = settings_.episode.termination;
-  if (mode == "distributed") {
-    termination_.step(parents(), local_ok(), faults.message_loss, rng_);
-    terminated_ = termination_.all_terminated();
-  } else if (mode == "global") {
-    terminated_ = mask_count(complete) == n;
-  } else {
-    terminated_ = step_ >= settings_.episode.fixed_steps;
+  switch (termination_mode_) {
+    case TerminationMode::distributed:
+      termination_.step(parents(), local_ok(), faults.message_loss, rng_);
+      terminated_ = termination_.all_terminated();
+      break;
+    case TerminationMode::global: terminated_ = mask_count(complete) == n; break;
+    case TerminationMode::fixed: terminated_ = step_ >= settings_.episode.fixed_steps; break;
   }
   done_ = terminated_ || step_ >= settings_.episode.t_max;
   if (record_ != nullptr) {

@@ -89,6 +89,7 @@ class Env {
 
   std::shared_ptr<const Task> task_;
   EnvSettings settings_;
+  TerminationMode termination_mode_;
   int observation_size_;
   std::unique_ptr<World> world_;
   Rng rng_;

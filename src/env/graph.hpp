@@ -4,15 +4,9 @@
 #include <cstdint>
 #include <span>
 
-#include "env/configuration.hpp"
+#include "core/types.hpp"
 
 namespace ffr {
-
-/// A set of modules as a bit mask (bit i = module i); N <= kMaxModules.
-using ModuleMask = std::uint64_t;
-
-inline constexpr ModuleMask module_bit(int i) { return ModuleMask{1} << i; }
-inline int mask_count(ModuleMask m) { return std::popcount(m); }
 
 /// The undirected link graph G of SPEC §1 (edge {i, j} iff i latched to j or j to i),
 /// stored as one adjacency mask per module so that connectivity queries are a few

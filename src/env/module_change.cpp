@@ -6,7 +6,8 @@
 #include <numeric>
 #include <string>
 
-#include "env/error.hpp"
+#include "core/error.hpp"
+#include "env/env.hpp"
 #include "env/shapes.hpp"
 
 namespace ffr {
@@ -113,12 +114,9 @@ EpisodeMetrics run_changed_episode(std::shared_ptr<const Task> task, const EnvSe
                                    Controller& controller, std::uint64_t seed, const ModuleChange& change) {
   Env before(task, settings);
   std::vector<float> actions(static_cast<std::size_t>(before.size()) * Env::kActionSize);
-  before.reset(seed);
-  controller.begin_episode(before, seed);
-  while (!before.done() && before.step_count() < change.at_step) {
-    controller.act(before, actions);
-    before.step(actions);
-  }
+  EpisodeHooks until_change;
+  until_change.stop_at_step = change.at_step;
+  run_episode(before, controller, seed, actions, until_change);
   Rng rng(mix_seed(seed ^ 0xc4a9e5ULL));
   ChangedConfiguration changed = apply_module_change(before, change, rng);
   EnvSettings continued = settings;

@@ -7,7 +7,11 @@
 #include <memory>
 #include <vector>
 
+#include "env/configuration.hpp"
 #include "env/controller.hpp"
+#include "env/metrics.hpp"
+#include "env/settings.hpp"
+#include "env/task.hpp"
 
 namespace ffr {
 

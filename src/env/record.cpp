@@ -3,7 +3,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "env/error.hpp"
+#include "core/error.hpp"
 
 namespace ffr {
 namespace {

@@ -4,9 +4,10 @@
 #include <sstream>
 #include <string_view>
 
-#include "env/error.hpp"
-#include "env/file_io.hpp"
-#include "env/settings_json.hpp"
+#include "core/error.hpp"
+#include "core/file_io.hpp"
+#include "core/settings_json.hpp"
+#include "env/termination.hpp"
 
 namespace ffr {
 namespace {
@@ -104,10 +105,7 @@ void validate(const EnvSettings& s) {
   require_setting(s.episode.t_max >= 1, "episode.t_max", "must be >= 1", s.episode.t_max);
   require_setting(s.episode.fixed_steps >= 1, "episode.fixed_steps", "must be >= 1", s.episode.fixed_steps);
   require_setting(s.episode.tau > 0, "episode.tau", "must be > 0", s.episode.tau);
-  const std::string& t = s.episode.termination;
-  if (t != "distributed" && t != "global" && t != "fixed") {
-    throw Error("setting 'episode.termination' = '" + t + "' is unknown: use distributed, global or fixed");
-  }
+  parse_termination_mode(s.episode.termination);
 }
 
 void apply_overrides(nlohmann::json& settings, const std::vector<std::string>& overrides) {

@@ -9,8 +9,8 @@
 #include <string>
 #include <string_view>
 
-#include "env/error.hpp"
-#include "env/file_io.hpp"
+#include "core/error.hpp"
+#include "core/file_io.hpp"
 
 namespace ffr {
 

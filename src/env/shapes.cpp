@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <tuple>
 
-#include "env/error.hpp"
+#include "core/error.hpp"
 #include "env/shape_io.hpp"
 
 namespace ffr {

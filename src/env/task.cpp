@@ -6,7 +6,7 @@
 #include <string>
 
 #include "env/assignment.hpp"
-#include "env/error.hpp"
+#include "core/error.hpp"
 #include "env/shapes.hpp"
 
 namespace ffr {

@@ -4,7 +4,7 @@
 
 #include <filesystem>
 
-#include "env/error.hpp"
+#include "core/error.hpp"
 
 namespace ffr {
 namespace {

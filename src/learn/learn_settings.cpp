@@ -2,9 +2,9 @@
 
 #include <algorithm>
 
-#include "env/error.hpp"
-#include "env/file_io.hpp"
-#include "env/settings_json.hpp"
+#include "core/error.hpp"
+#include "core/file_io.hpp"
+#include "core/settings_json.hpp"
 
 namespace ffr {
 namespace {
@@ -54,14 +54,26 @@ void require(bool ok, const std::string& key, const std::string& rule, double va
 
 }  // namespace
 
+Algorithm parse_algorithm(const std::string& name) {
+  static constexpr std::pair<std::string_view, Algorithm> kNames[] = {
+      {"appo", Algorithm::appo},   {"ippo1", Algorithm::ippo1}, {"ippo2", Algorithm::ippo2},
+      {"mfppo", Algorithm::mfppo}, {"copo", Algorithm::copo},   {"fixed-alpha", Algorithm::fixed_alpha}};
+  for (const auto& [known, algorithm] : kNames) {
+    if (name == known) return algorithm;
+  }
+  throw Error("unknown algorithm '" + name + "' (use appo, ippo1, ippo2, mfppo, copo or fixed-alpha)");
+}
+
+MetaEstimator parse_meta_estimator(const std::string& name) {
+  if (name == "auto") return MetaEstimator::automatic;
+  if (name == "copo") return MetaEstimator::copo;
+  if (name == "exact") return MetaEstimator::exact;
+  throw Error("setting 'learn.meta_estimator' = '" + name + "' is unknown: use auto, copo or exact");
+}
+
 void validate(const LearnSettings& s) {
-  const std::vector<std::string> algos = {"appo", "ippo1", "ippo2", "mfppo", "copo", "fixed-alpha"};
-  if (std::find(algos.begin(), algos.end(), s.algo) == algos.end()) {
-    throw Error("unknown algorithm '" + s.algo + "' (use appo, ippo1, ippo2, mfppo, copo or fixed-alpha)");
-  }
-  if (s.meta_estimator != "auto" && s.meta_estimator != "copo" && s.meta_estimator != "exact") {
-    throw Error("setting 'learn.meta_estimator' = '" + s.meta_estimator + "' is unknown: use auto, copo or exact");
-  }
+  parse_algorithm(s.algo);
+  parse_meta_estimator(s.meta_estimator);
   require(s.alpha >= -1 && s.alpha <= 1, "alpha", "must be in [-1, 1]", s.alpha);
   require(s.steps >= 1, "steps", "must be >= 1", static_cast<double>(s.steps));
   require(s.worlds >= 1 && s.worlds <= 4096, "worlds", "must be in [1, 4096]", s.worlds);

@@ -58,6 +58,17 @@ struct RunSettings {
   LearnSettings learn;
 };
 
+/// The algorithm learn.algo names.
+enum class Algorithm { appo, ippo1, ippo2, mfppo, copo, fixed_alpha };
+/// learn.algo's algorithm; throws Error naming the setting and the choices on an unknown name.
+Algorithm parse_algorithm(const std::string& name);
+
+/// The estimator of the meta step, learn.meta_estimator (automatic: the method's own).
+enum class MetaEstimator { automatic, copo, exact };
+/// learn.meta_estimator's estimator; throws Error naming the setting on an unknown name.
+MetaEstimator parse_meta_estimator(const std::string& name);
+
+/// Throws Error naming the first setting out of range or unknown.
 void validate(const LearnSettings& s);
 /// {"world": ..., ..., "learn": {...}}: the environment's sections plus "learn".
 nlohmann::json run_settings_to_json(const RunSettings& s);

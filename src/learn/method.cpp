@@ -2,7 +2,6 @@
 
 #include <algorithm>
 
-#include "env/error.hpp"
 #include "learn/methods.hpp"
 
 namespace ffr {
@@ -10,6 +9,11 @@ namespace ffr {
 void Method::begin_episode(std::span<float> coordination, std::span<float> noise, Rng&) {
   std::fill(coordination.begin(), coordination.end(), 0.0f);
   std::fill(noise.begin(), noise.end(), 0.0f);
+}
+
+void Method::critic_input(const RolloutState& state, int k, std::span<float> input) const {
+  const auto o = state.observations.subspan(static_cast<std::size_t>(k) * state.observation_size, state.observation_size);
+  std::copy(o.begin(), o.end(), input.begin());
 }
 
 float reward_for(RewardSignal signal, float own, float mean_field, float global, bool has_neighbours) {
@@ -23,13 +27,15 @@ float reward_for(RewardSignal signal, float own, float mean_field, float global,
 }
 
 std::unique_ptr<Method> make_method(const LearnSettings& s, int modules) {
-  if (s.algo == "ippo1") return make_ippo1();
-  if (s.algo == "ippo2") return make_ippo2();
-  if (s.algo == "mfppo") return make_mfppo();
-  if (s.algo == "copo") return make_copo(s.lcf_std_init);
-  if (s.algo == "appo") return make_appo(modules, std::nullopt);
-  if (s.algo == "fixed-alpha") return make_appo(modules, s.alpha);
-  throw Error("unknown algorithm '" + s.algo + "' (use appo, ippo1, ippo2, mfppo, copo or fixed-alpha)");
+  switch (parse_algorithm(s.algo)) {
+    case Algorithm::ippo1: return make_ippo1();
+    case Algorithm::ippo2: return make_ippo2();
+    case Algorithm::mfppo: return make_mfppo();
+    case Algorithm::copo: return make_copo(s.lcf_std_init);
+    case Algorithm::appo: return make_appo(modules, std::nullopt);
+    case Algorithm::fixed_alpha: return make_appo(modules, s.alpha);
+  }
+  __builtin_unreachable();
 }
 
 }  // namespace ffr

@@ -7,6 +7,7 @@
 
 #include <torch/torch.h>
 
+#include "env/graph.hpp"
 #include "env/rng.hpp"
 #include "learn/learn_settings.hpp"
 
@@ -33,6 +34,16 @@ struct AdvantageInputs {
   const torch::Tensor& noise;                    ///< per-episode coordination noise of the sample, [S]
 };
 
+/// One stored state of a rollout, as the critics' inputs are made from it: every agent's
+/// observation and executed (clipped) action, and its neighbours in its world.
+struct RolloutState {
+  std::span<const float> observations;     ///< [agents x observation_size]
+  std::span<const float> actions;          ///< [agents x Env::kActionSize]
+  std::span<const ModuleMask> neighbours;  ///< [agents]; bit j: module j of the same world
+  int observation_size = 0;
+  int modules = 0;  ///< per world; agent k is module k % modules of world k / modules
+};
+
 /// What one algorithm changes in the PPO core (SPEC §8): the critics, their input, the
 /// coordination input each module observes, how advantages combine into the policy's,
 /// and the coordination parameters the meta step (8)-(9) trains. Everything else — the
@@ -41,8 +52,14 @@ class Method {
  public:
   virtual ~Method() = default;
   virtual std::vector<CriticSpec> critics() const = 0;
-  /// MFPPO: critics see [o_i; mean o_j; mean a_j] over neighbours within d.
-  virtual bool mean_field_critic_input() const { return false; }
+  /// The size of the critics' input, and agent k's input at `state` (critic_input_size
+  /// values). Default: the observation o_i. MFPPO: [o_i; mean o_j; mean a_j] over its
+  /// neighbours within d.
+  virtual int critic_input_size(int observation_size) const { return observation_size; }
+  virtual void critic_input(const RolloutState& state, int k, std::span<float> input) const;
+  /// Whether critic_input reads the state's actions. The bootstrap state's actions are not
+  /// taken yet, so the trainer stores the policy's mean action there.
+  virtual bool critic_input_reads_actions() const { return false; }
   /// A world starts an episode: write each module's coordination input (observed at
   /// obs::kCoordination) and its coordination noise. Default: zeros.
   virtual void begin_episode(std::span<float> coordination, std::span<float> noise, Rng& rng);

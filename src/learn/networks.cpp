@@ -1,10 +1,13 @@
 #include "learn/networks.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
 namespace ffr {
 namespace {
+
+const double kLogSqrtTwoPi = 0.5 * std::log(2.0 * std::numbers::pi);
 
 torch::nn::Linear orthogonal_linear(int in, int out, double gain) {
   torch::nn::Linear layer(in, out);
@@ -35,14 +38,26 @@ ActorImpl::ActorImpl(int observation_size, int hidden, int layers, const std::ve
   register_module("mean", mean_);
 }
 
+double sample_gaussian(std::span<const float> mean, std::span<const float> log_std, Rng& rng, std::span<float> raw,
+                       std::span<float> clipped) {
+  double log_prob = 0;
+  for (std::size_t c = 0; c < mean.size(); ++c) {
+    const double z = standard_normal(rng);
+    const double sigma = std::exp(static_cast<double>(log_std[c]));
+    raw[c] = static_cast<float>(mean[c] + sigma * z);
+    clipped[c] = std::clamp(raw[c], -1.0f, 1.0f);
+    log_prob += -0.5 * z * z - log_std[c] - kLogSqrtTwoPi;
+  }
+  return log_prob;
+}
+
 torch::Tensor gaussian_log_prob(const torch::Tensor& mean, const torch::Tensor& log_std, const torch::Tensor& a) {
   const torch::Tensor z = (a - mean) * torch::exp(-log_std);
-  const double log_sqrt_2pi = 0.5 * std::log(2.0 * std::numbers::pi);
-  return (-0.5 * z.pow(2) - log_std - log_sqrt_2pi).sum(-1);
+  return (-0.5 * z.pow(2) - log_std - kLogSqrtTwoPi).sum(-1);
 }
 
 torch::Tensor gaussian_entropy(const torch::Tensor& log_std) {
-  return (log_std + 0.5 + 0.5 * std::log(2.0 * std::numbers::pi)).sum();
+  return (log_std + 0.5 + kLogSqrtTwoPi).sum();
 }
 
 }  // namespace ffr

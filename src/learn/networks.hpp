@@ -1,5 +1,8 @@
 #pragma once
+#include <span>
 #include <torch/torch.h>
+
+#include "env/rng.hpp"
 
 namespace ffr {
 
@@ -32,6 +35,12 @@ TORCH_MODULE(Actor);
 
 /// log N(a; mean, exp(log_std)^2) summed over action components.
 torch::Tensor gaussian_log_prob(const torch::Tensor& mean, const torch::Tensor& log_std, const torch::Tensor& a);
+/// One agent's action drawn from the actor's Gaussian, in plain loops (the rollouts' hot
+/// path): raw_c = mean_c + exp(log_std_c) z_c with z_c ~ N(0, 1) drawn from `rng` in
+/// component order, clipped_c = raw_c clipped to [-1, 1] (what the module executes).
+/// Returns log N(raw; mean, exp(log_std)^2), the value gaussian_log_prob gives for raw.
+double sample_gaussian(std::span<const float> mean, std::span<const float> log_std, Rng& rng, std::span<float> raw,
+                       std::span<float> clipped);
 /// Entropy of the diagonal Gaussian, summed over components (independent of the state).
 torch::Tensor gaussian_entropy(const torch::Tensor& log_std);
 

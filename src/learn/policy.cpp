@@ -1,8 +1,12 @@
 #include "learn/policy.hpp"
 
+#include <algorithm>
+#include <array>
 #include <filesystem>
 
-#include "env/error.hpp"
+#include "core/error.hpp"
+#include "env/env.hpp"
+#include "learn/networks.hpp"
 #include "learn/trainer.hpp"
 
 namespace ffr {
@@ -24,7 +28,7 @@ PolicyController::PolicyController(const std::string& path, bool deterministic, 
   }
   method_ = make_method(settings_.learn, info_.modules);
   learner_ = std::make_unique<PpoLearner>(settings_.learn, *method_, info_.observation_size,
-                                          critic_input_size(*method_, info_.observation_size));
+                                          method_->critic_input_size(info_.observation_size));
   load_learner(file, archive, *learner_);
 }
 
@@ -42,13 +46,16 @@ void PolicyController::act(const Env& env, std::span<float> actions) {
   const torch::Tensor input =
       torch::from_blob(const_cast<float*>(obs.data()), {env.size(), env.observation_size()});
   const torch::Tensor mean = learner_->actor()->mean(input).contiguous();
-  const float* mu = mean.data_ptr<float>();
-  const float* log_std = learner_->actor()->log_std().data_ptr<float>();
-  for (int k = 0; k < env.size() * Env::kActionSize; ++k) {
-    const double sample = deterministic_ ? mu[k]
-                                         : mu[k] + std::exp(static_cast<double>(log_std[k % Env::kActionSize])) *
-                                                       standard_normal(rng_);
-    actions[k] = static_cast<float>(std::clamp(sample, -1.0, 1.0));
+  const std::span<const float> mu(mean.data_ptr<float>(), static_cast<std::size_t>(mean.numel()));
+  constexpr std::size_t kAct = Env::kActionSize;
+  if (deterministic_) {
+    for (std::size_t k = 0; k < mu.size(); ++k) actions[k] = std::clamp(mu[k], -1.0f, 1.0f);
+    return;
+  }
+  const std::span<const float> log_std(learner_->actor()->log_std().data_ptr<float>(), kAct);
+  std::array<float, kAct> raw;
+  for (std::size_t i = 0; i < mu.size() / kAct; ++i) {
+    sample_gaussian(mu.subspan(i * kAct, kAct), log_std, rng_, raw, actions.subspan(i * kAct, kAct));
   }
 }
 

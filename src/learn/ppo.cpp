@@ -5,6 +5,10 @@
 namespace ffr {
 namespace {
 
+bool exact_meta_gradient(MetaEstimator estimator, const Method& method) {
+  return estimator == MetaEstimator::exact || (estimator == MetaEstimator::automatic && method.per_sample_meta_gradient());
+}
+
 void copy_parameters(const torch::nn::Module& from, torch::nn::Module& to) {
   torch::NoGradGuard no_grad;
   const auto source = from.parameters();
@@ -60,6 +64,7 @@ torch::Tensor permutation(long n, Rng& rng) {
 PpoLearner::PpoLearner(const LearnSettings& settings, Method& method, int observation_size, int critic_input_size)
     : s_(settings),
       method_(method),
+      exact_meta_gradient_(exact_meta_gradient(parse_meta_estimator(settings.meta_estimator), method)),
       actor_(observation_size, settings.hidden, settings.layers, initial_log_std(settings)) {
   for (std::size_t k = 0; k < method.critics().size(); ++k) {
     critics_.emplace_back(critic_input_size, 1, settings.hidden, settings.layers, 1.0);
@@ -166,8 +171,6 @@ nlohmann::json PpoLearner::meta_step(const SampleBatch& b, const Standardized& p
   const long n = b.size();
   const auto new_parameters = actor_->parameters();
   const auto old_parameters = old_actor->parameters();
-  const bool exact =
-      s_.meta_estimator == "exact" || (s_.meta_estimator == "auto" && method_.per_sample_meta_gradient());
   double weight_sum = 0;
   int minibatches = 0;
   for_each_minibatch(n, s_.minibatch, s_.meta_epochs, rng, [&](const torch::Tensor& idx) {
@@ -180,7 +183,7 @@ nlohmann::json PpoLearner::meta_step(const SampleBatch& b, const Standardized& p
     for (torch::Tensor& g : g_objective) g = -g;
     const torch::Tensor old_log_probs = gaussian_log_prob(old_actor->mean(obs), old_actor->log_std(), raw);
     torch::Tensor weights;
-    if (exact) {
+    if (exact_meta_gradient_) {
       const torch::Tensor w = torch::ones({idx.size(0)}, torch::requires_grad());
       const auto g_w = torch::autograd::grad({(w * old_log_probs).sum()}, old_parameters, {}, true, true);
       torch::Tensor d = torch::zeros({});

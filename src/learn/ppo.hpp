@@ -52,6 +52,7 @@ class PpoLearner {
 
   LearnSettings s_;
   Method& method_;
+  bool exact_meta_gradient_;  ///< the meta step's weights: per sample (eq. 9), or CoPO's factorised mean
   Actor actor_;
   std::vector<Mlp> critics_;
   std::vector<ValueNormalizer> normalizers_;

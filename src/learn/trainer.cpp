@@ -2,17 +2,19 @@
 
 #include <dlfcn.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <sstream>
 
-#include "env/progress.hpp"
-#include "env/run_info.hpp"
-#include "env/error.hpp"
-#include "env/file_io.hpp"
+#include "core/progress.hpp"
+#include "core/run_info.hpp"
+#include "core/error.hpp"
+#include "core/file_io.hpp"
 #include "env/observation.hpp"
 #include "learn/checkpoint.hpp"
 #include "learn/gae.hpp"
+#include "learn/networks.hpp"
 
 namespace ffr {
 namespace {
@@ -27,10 +29,6 @@ void configure_threads(int torch_threads, int blas_threads) {
   torch::set_num_threads(torch_threads);
 }
 
-int critic_input_size(const Method& method, int observation_size) {
-  return method.mean_field_critic_input() ? 2 * observation_size + Env::kActionSize : observation_size;
-}
-
 /// Preallocated rollout storage, [step][agent] row-major; row T holds the bootstrap state.
 struct Trainer::Buffers {
   int steps, agents, obs, critic_in;
@@ -38,7 +36,9 @@ struct Trainer::Buffers {
   std::vector<float> reward_own, reward_mf, reward_mf_or_own, reward_global;
   std::vector<ModuleMask> neighbours;
   std::vector<float> coordination;
-  std::vector<std::uint8_t> acting;
+  std::vector<std::uint8_t> acting;    ///< per agent: it acts in the step being taken
+  std::vector<float> returns;          ///< per agent: its return so far in this rollout
+  std::vector<EpisodeMetrics> finals;  ///< the metrics of every world's ended episode
 
   Buffers(int t, int a, int o, int c)
       : steps(t), agents(a), obs(o), critic_in(c),
@@ -48,7 +48,7 @@ struct Trainer::Buffers {
         valid(static_cast<std::size_t>(t) * a), reward_own(static_cast<std::size_t>(t) * a),
         reward_mf(static_cast<std::size_t>(t) * a), reward_mf_or_own(static_cast<std::size_t>(t) * a),
         reward_global(static_cast<std::size_t>(t) * a), neighbours(static_cast<std::size_t>(t + 1) * a),
-        coordination(a), acting(a) {}
+        coordination(a), acting(a), returns(a) {}
 
   static constexpr RewardSignal kSignals[] = {RewardSignal::own, RewardSignal::mean_field,
                                               RewardSignal::mean_field_or_own, RewardSignal::global};
@@ -75,9 +75,9 @@ Trainer::Trainer(const RunSettings& settings, std::uint64_t seed, std::string di
   env_ = std::make_unique<BatchEnv>(task_, settings_.env, l.worlds, l.env_threads, seed);
   env_->set_auto_reset(false);
   const int obs = env_->observation_size();
-  learner_ = std::make_unique<PpoLearner>(l, *method_, obs, critic_input_size(*method_, obs));
+  learner_ = std::make_unique<PpoLearner>(l, *method_, obs, method_->critic_input_size(obs));
   buffers_ = std::make_unique<Buffers>(settings_.env.episode.t_max, env_->agents(), obs,
-                                       critic_input_size(*method_, obs));
+                                       method_->critic_input_size(obs));
 }
 
 Trainer::~Trainer() = default;
@@ -194,120 +194,132 @@ nlohmann::json Trainer::iterate() {
 }
 
 void Trainer::collect(Buffers& buf, nlohmann::json& row) {
-  const int n = task_->size(), worlds = env_->worlds(), a = buf.agents, obs = buf.obs;
+  begin_rollout(buf);
+  int t = 0;
+  for (; t < buf.steps && any_world_running(); ++t) {
+    store_state(buf, t);
+    sample_actions(buf, t);
+    step_worlds(buf, t);
+  }
+  store_state(buf, t);
+  if (method_->critic_input_reads_actions()) {
+    // The bootstrap state's neighbours have not acted yet; their mean action there is the
+    // policy's mean action, so the critic sees an input like those it was trained on.
+    const torch::Tensor mean = policy_mean(buf, t).clamp(-1, 1).contiguous();
+    std::copy(mean.data_ptr<float>(), mean.data_ptr<float>() + mean.numel(),
+              buf.clipped.begin() + static_cast<std::ptrdiff_t>(t) * buf.agents * kAct);
+  }
+  write_critic_inputs(buf, t);
+  summarise_rollout(buf, t, row);
+}
+
+void Trainer::begin_rollout(Buffers& buf) {
+  const int n = task_->size();
   env_->reset(static_cast<std::uint64_t>(iteration_));
-  for (int b = 0; b < worlds; ++b) {
+  for (int b = 0; b < env_->worlds(); ++b) {
     const std::span<float> coordination = std::span(buf.coordination).subspan(static_cast<std::size_t>(b) * n, n);
     method_->begin_episode(coordination, std::span(buf.noise).subspan(static_cast<std::size_t>(b) * n, n), rng_);
     env_->env(b).set_coordination(coordination);
   }
   std::fill(buf.valid.begin(), buf.valid.end(), 0.0f);
   std::fill(buf.done.begin(), buf.done.end(), 1.0f);
-  for (auto* r : {&buf.reward_own, &buf.reward_mf, &buf.reward_mf_or_own, &buf.reward_global}) {
-    std::fill(r->begin(), r->end(), 0.0f);
+  for (const RewardSignal signal : Buffers::kSignals) std::ranges::fill(buf.rewards(signal), 0.0f);
+  std::ranges::fill(buf.returns, 0.0f);
+  buf.finals.clear();
+}
+
+bool Trainer::any_world_running() const {
+  for (int b = 0; b < env_->worlds(); ++b) {
+    if (!env_->env(b).done()) return true;
   }
-  std::vector<float> returns(a, 0.0f);
-  std::vector<EpisodeMetrics> finals;
-  const auto store_state = [&](int t) {
-    const auto o = env_->observations();
-    std::copy(o.begin(), o.end(), buf.observations.begin() + static_cast<std::ptrdiff_t>(t) * a * obs);
-    for (int b = 0; b < worlds; ++b) {
-      const auto nb = env_->env(b).neighbours();
-      std::copy(nb.begin(), nb.end(), buf.neighbours.begin() + static_cast<std::ptrdiff_t>(t) * a + b * n);
+  return false;
+}
+
+void Trainer::store_state(Buffers& buf, int t) const {
+  const int n = task_->size(), a = buf.agents;
+  const auto o = env_->observations();
+  std::copy(o.begin(), o.end(), buf.observations.begin() + static_cast<std::ptrdiff_t>(t) * a * buf.obs);
+  for (int b = 0; b < env_->worlds(); ++b) {
+    const auto nb = env_->env(b).neighbours();
+    std::copy(nb.begin(), nb.end(), buf.neighbours.begin() + static_cast<std::ptrdiff_t>(t) * a + b * n);
+  }
+}
+
+torch::Tensor Trainer::policy_mean(Buffers& buf, int t) const {
+  torch::NoGradGuard no_grad;
+  return learner_->actor()
+      ->mean(torch::from_blob(buf.observations.data() + static_cast<std::ptrdiff_t>(t) * buf.agents * buf.obs,
+                              {buf.agents, buf.obs}))
+      .contiguous();
+}
+
+void Trainer::sample_actions(Buffers& buf, int t) {
+  const int a = buf.agents;
+  const torch::Tensor mean = policy_mean(buf, t);
+  const std::span<const float> mu(mean.data_ptr<float>(), static_cast<std::size_t>(a) * kAct);
+  const std::span<const float> log_std(learner_->actor()->log_std().data_ptr<float>(), kAct);
+  const std::size_t first = static_cast<std::size_t>(t) * a * kAct;
+  for (int k = 0; k < a; ++k) {
+    const std::size_t at = first + static_cast<std::size_t>(k) * kAct;
+    buf.log_probs[static_cast<std::size_t>(t) * a + k] = static_cast<float>(
+        sample_gaussian(mu.subspan(static_cast<std::size_t>(k) * kAct, kAct), log_std, rng_,
+                        std::span(buf.raw).subspan(at, kAct), std::span(buf.clipped).subspan(at, kAct)));
+  }
+}
+
+void Trainer::step_worlds(Buffers& buf, int t) {
+  const int n = task_->size(), a = buf.agents;
+  // A module-step is a sample when the module acted: its world ran and it had not stopped.
+  for (int b = 0; b < env_->worlds(); ++b) {
+    const Env& e = env_->env(b);
+    for (int i = 0; i < n; ++i) buf.acting[b * n + i] = !e.done() && !(e.terminated_modules() & module_bit(i));
+  }
+  env_->step(std::span<const float>(buf.clipped.data() + static_cast<std::ptrdiff_t>(t) * a * kAct,
+                                    static_cast<std::size_t>(a) * kAct));
+  const auto r = env_->rewards(), r_mf = env_->mean_field_rewards(), r_g = env_->global_rewards();
+  for (int b = 0; b < env_->worlds(); ++b) {
+    const Env& e = env_->env(b);
+    if (e.done() && env_->dones()[b] != 0) buf.finals.push_back(env_->final_metrics(b));
+    for (int i = 0; i < n; ++i) {
+      const int k = b * n + i;
+      if (!buf.acting[k]) continue;
+      const std::size_t at = static_cast<std::size_t>(t) * a + k;
+      buf.valid[at] = 1.0f;
+      for (const RewardSignal signal : Buffers::kSignals) {
+        buf.rewards(signal)[at] = reward_for(signal, r[k], r_mf[k], r_g[b], e.neighbours()[i] != 0);
+      }
+      buf.returns[k] += r[k];
+      const bool module_stopped = (e.terminated_modules() & module_bit(i)) != 0;
+      buf.done[at] = ends_return(e.done(), e.truncated(), module_stopped) ? 1.0f : 0.0f;
     }
-  };
-  const float* log_std = learner_->actor()->log_std().data_ptr<float>();
-  int t = 0;
-  for (; t < buf.steps; ++t) {
-    bool any = false;
-    for (int b = 0; b < worlds; ++b) any = any || !env_->env(b).done();
-    if (!any) break;
-    store_state(t);
-    torch::Tensor mean;
-    {
-      torch::NoGradGuard no_grad;
-      mean = learner_->actor()->mean(
-          torch::from_blob(buf.observations.data() + static_cast<std::ptrdiff_t>(t) * a * obs, {a, obs})).contiguous();
-    }
-    const float* mu = mean.data_ptr<float>();
-    float* raw = buf.raw.data() + static_cast<std::ptrdiff_t>(t) * a * kAct;
-    float* act = buf.clipped.data() + static_cast<std::ptrdiff_t>(t) * a * kAct;
+  }
+}
+
+void Trainer::write_critic_inputs(Buffers& buf, int last) const {
+  const int a = buf.agents;
+  for (int s = 0; s <= last; ++s) {
+    const RolloutState state{
+        std::span<const float>(buf.observations).subspan(static_cast<std::size_t>(s) * a * buf.obs,
+                                                         static_cast<std::size_t>(a) * buf.obs),
+        std::span<const float>(buf.clipped).subspan(static_cast<std::size_t>(s) * a * kAct,
+                                                    static_cast<std::size_t>(a) * kAct),
+        std::span<const ModuleMask>(buf.neighbours).subspan(static_cast<std::size_t>(s) * a, a), buf.obs,
+        task_->size()};
     for (int k = 0; k < a; ++k) {
-      double lp = 0;
-      for (int c = 0; c < kAct; ++c) {
-        const double z = standard_normal(rng_);
-        const double sigma = std::exp(static_cast<double>(log_std[c]));
-        raw[kAct * k + c] = static_cast<float>(mu[kAct * k + c] + sigma * z);
-        act[kAct * k + c] = std::clamp(raw[kAct * k + c], -1.0f, 1.0f);
-        lp += -0.5 * z * z - log_std[c] - 0.9189385332046727;
-      }
-      buf.log_probs[static_cast<std::size_t>(t) * a + k] = static_cast<float>(lp);
-    }
-    std::vector<std::uint8_t>& acting = buf.acting;
-    for (int b = 0; b < worlds; ++b) {
-      const Env& e = env_->env(b);
-      for (int i = 0; i < n; ++i) acting[b * n + i] = !e.done() && !(e.terminated_modules() & module_bit(i));
-    }
-    env_->step(std::span<const float>(act, static_cast<std::size_t>(a) * kAct));
-    const auto r = env_->rewards(), r_mf = env_->mean_field_rewards(), r_g = env_->global_rewards();
-    for (int b = 0; b < worlds; ++b) {
-      const Env& e = env_->env(b);
-      const bool world_ended = e.done() && (env_->dones()[b] != 0);
-      if (world_ended) finals.push_back(env_->final_metrics(b));
-      for (int i = 0; i < n; ++i) {
-        const int k = b * n + i;
-        if (!acting[k]) continue;
-        const std::size_t at = static_cast<std::size_t>(t) * a + k;
-        buf.valid[at] = 1.0f;
-        for (const RewardSignal signal : Buffers::kSignals) {
-          buf.rewards(signal)[at] = reward_for(signal, r[k], r_mf[k], r_g[b], e.neighbours()[i] != 0);
-        }
-        returns[k] += r[k];
-        const bool module_stopped = (e.terminated_modules() & module_bit(i)) != 0;
-        buf.done[at] = ends_return(e.done(), e.truncated(), module_stopped) ? 1.0f : 0.0f;
-      }
+      method_->critic_input(state, k,
+                            std::span(buf.critic_inputs)
+                                .subspan((static_cast<std::size_t>(s) * a + k) * buf.critic_in, buf.critic_in));
     }
   }
-  store_state(t);
-  if (method_->mean_field_critic_input()) {
-    // The bootstrap state's neighbours have not acted yet; their mean action there is the
-    // policy's mean action, so the critic sees an input like those it was trained on.
-    torch::NoGradGuard no_grad;
-    const torch::Tensor mean =
-        learner_->actor()
-            ->mean(torch::from_blob(buf.observations.data() + static_cast<std::ptrdiff_t>(t) * a * obs, {a, obs}))
-            .clamp(-1, 1)
-            .contiguous();
-    std::copy(mean.data_ptr<float>(), mean.data_ptr<float>() + mean.numel(),
-              buf.clipped.begin() + static_cast<std::ptrdiff_t>(t) * a * kAct);
-  }
-  // Critic inputs for every stored state; MFPPO's add the neighbourhood means.
-  for (int s = 0; s <= t; ++s) {
-    for (int k = 0; k < a; ++k) {
-      const float* o = buf.observations.data() + (static_cast<std::ptrdiff_t>(s) * a + k) * obs;
-      float* c = buf.critic_inputs.data() + (static_cast<std::ptrdiff_t>(s) * a + k) * buf.critic_in;
-      std::copy(o, o + obs, c);
-      if (!method_->mean_field_critic_input()) continue;
-      std::fill(c + obs, c + buf.critic_in, 0.0f);
-      const ModuleMask m = buf.neighbours[static_cast<std::size_t>(s) * a + k];
-      const int count = mask_count(m);
-      if (count == 0) continue;
-      const int world_first = (k / n) * n;
-      for (ModuleMask rest = m; rest != 0; rest &= rest - 1) {
-        const int j = world_first + std::countr_zero(rest);
-        const float* oj = buf.observations.data() + (static_cast<std::ptrdiff_t>(s) * a + j) * obs;
-        for (int x = 0; x < obs; ++x) c[obs + x] += oj[x] / static_cast<float>(count);
-        const float* aj = buf.clipped.data() + (static_cast<std::ptrdiff_t>(s) * a + j) * kAct;
-        for (int x = 0; x < kAct; ++x) c[2 * obs + x] += aj[x] / static_cast<float>(count);
-      }
-    }
-  }
+}
+
+void Trainer::summarise_rollout(const Buffers& buf, int steps, nlohmann::json& row) const {
   double mean_return = 0;
-  for (float v : returns) mean_return += v;
-  row["steps"] = t;
-  row["mean_return"] = mean_return / a;
+  for (const float v : buf.returns) mean_return += v;
+  row["steps"] = steps;
+  row["mean_return"] = mean_return / buf.agents;
   std::vector<double> mc, at, cr;
-  for (const EpisodeMetrics& m : finals) {
+  for (const EpisodeMetrics& m : buf.finals) {
     mc.push_back(m.congruence);
     at.push_back(m.average_time);
     cr.push_back(m.conflict_rate);
@@ -315,7 +327,7 @@ void Trainer::collect(Buffers& buf, nlohmann::json& row) {
   row["MC"] = mean_sem(mc).mean;
   row["AT"] = mean_sem(at).mean;
   row["CR"] = mean_sem(cr).mean;
-  row["episodes"] = finals.size();
+  row["episodes"] = buf.finals.size();
 }
 
 void Trainer::write_metrics() const {

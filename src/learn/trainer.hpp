@@ -53,7 +53,16 @@ class Trainer {
 
  private:
   struct Buffers;
+  // One rollout of every world to its end (collect), in the order it happens.
   void collect(Buffers& buf, nlohmann::json& row);
+  void begin_rollout(Buffers& buf);
+  bool any_world_running() const;
+  void store_state(Buffers& buf, int t) const;
+  torch::Tensor policy_mean(Buffers& buf, int t) const;
+  void sample_actions(Buffers& buf, int t);
+  void step_worlds(Buffers& buf, int t);
+  void write_critic_inputs(Buffers& buf, int last) const;
+  void summarise_rollout(const Buffers& buf, int steps, nlohmann::json& row) const;
   void write_metrics() const;
 
   RunSettings settings_;
@@ -71,9 +80,6 @@ class Trainer {
   std::vector<nlohmann::json> history_;
   Demonstrations demos_;
 };
-
-/// Size of the critics' input for a method: o, or [o; mean o_j; mean a_j] for MFPPO.
-int critic_input_size(const Method& method, int observation_size);
 
 /// Gives OpenBLAS `blas_threads` threads (found at run time, so nothing links against it;
 /// training keeps it at one) and libtorch `torch_threads` intra-op threads.

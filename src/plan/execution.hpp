@@ -10,9 +10,8 @@
 
 namespace ffr {
 
-/// Runs `episodes` episodes of the plan's tracking controller in the simulator, episode e
-/// with episode_seed(seed, 0, e) exactly as analysis/rollout does, and returns each
-/// episode's metrics (the library cannot use the rollout code, which links libtorch).
+/// Runs `episodes` episodes of the plan's tracking controller in the simulator (run_rollout:
+/// episode e with episode_seed(seed, 0, e)) and returns each episode's metrics.
 std::vector<EpisodeMetrics> execute_plan(const PlanResult& plan, std::shared_ptr<const Task> task,
                                          const EnvSettings& env, const PlanSettings& settings, int episodes,
                                          std::uint64_t seed);

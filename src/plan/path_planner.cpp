@@ -15,7 +15,7 @@
 #include <mutex>
 #include <string>
 
-#include "env/error.hpp"
+#include "core/error.hpp"
 #include "env/rng.hpp"
 #include "plan/segment_disk.hpp"
 

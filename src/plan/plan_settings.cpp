@@ -2,8 +2,8 @@
 
 #include <nlopt.hpp>
 
-#include "env/error.hpp"
-#include "env/settings_json.hpp"
+#include "core/error.hpp"
+#include "core/settings_json.hpp"
 #include "plan/path_planner.hpp"
 
 namespace ffr {

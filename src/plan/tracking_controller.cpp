@@ -1,5 +1,7 @@
 #include "plan/tracking_controller.hpp"
 
+#include "env/env.hpp"
+
 #include <algorithm>
 
 namespace ffr {

@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <system_error>
 
-#include "env/error.hpp"
-#include "env/file_io.hpp"
+#include "core/error.hpp"
+#include "core/file_io.hpp"
 
 namespace ffr {
 namespace fs = std::filesystem;

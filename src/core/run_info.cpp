@@ -1,6 +1,4 @@
-#include "env/run_info.hpp"
-
-#include <box2d/b2_common.h>
+#include "core/run_info.hpp"
 
 #include <chrono>
 #include <ctime>
@@ -14,9 +12,8 @@ nlohmann::json versions_json() {
   return {{"ffr", bi::kVersion},         {"git", bi::kGitDescribe},
           {"build_type", bi::kBuildType}, {"compiler", bi::kCompiler},
           {"eigen", bi::kEigen},
-          {"box2d", std::to_string(b2_version.major) + "." + std::to_string(b2_version.minor) + "." +
-                        std::to_string(b2_version.revision)},
-          {"ompl", bi::kOmpl},           {"nlopt", bi::kNlopt},
+          {"box2d", bi::kBox2d},         {"ompl", bi::kOmpl},
+          {"nlopt", bi::kNlopt},
           {"torch", bi::kTorch}};
 }
 

@@ -1,4 +1,4 @@
-#include "env/thread_pool.hpp"
+#include "core/thread_pool.hpp"
 
 namespace ffr {
 namespace {

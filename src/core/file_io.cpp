@@ -1,4 +1,4 @@
-#include "env/file_io.hpp"
+#include "core/file_io.hpp"
 
 #include <unistd.h>
 
@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "env/error.hpp"
+#include "core/error.hpp"
 
 namespace ffr {
 namespace fs = std::filesystem;

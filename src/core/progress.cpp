@@ -1,4 +1,4 @@
-#include "env/progress.hpp"
+#include "core/progress.hpp"
 
 #include <unistd.h>
 

@@ -3,7 +3,7 @@
 #include <string>
 #include <type_traits>
 
-#include "env/error.hpp"
+#include "core/error.hpp"
 
 namespace ffr {
 

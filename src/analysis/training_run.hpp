@@ -1,0 +1,28 @@
+#pragma once
+// The one path of a training run, taken by `ffr train` and by every analysis that trains.
+#include <atomic>
+#include <cstdint>
+#include <string>
+
+#include "learn/learn_settings.hpp"
+
+namespace ffr {
+
+/// How a training run ended.
+struct TrainingOutcome {
+  bool finished = false;  ///< the budget is spent; false: stopped, with its checkpoint saved
+  int iteration = 0;      ///< iterations done when it returned
+};
+
+/// Trains a new run in `dir` with `settings` and `seed`: the actor is cloned from the
+/// demonstrations settings.learn.warm_start names (when it names any), then PPO runs
+/// until the budget is spent or `stop` turns true. The checkpoint in `dir` is current
+/// either way. With show_progress, notes and the progress line go to stderr.
+TrainingOutcome train_new_run(const RunSettings& settings, std::uint64_t seed, const std::string& dir,
+                              const std::atomic<bool>& stop, bool show_progress);
+
+/// Continues the run saved in `dir` the same way; its demonstrations are read again for
+/// the decaying cloning term (the clone itself is in the checkpoint).
+TrainingOutcome resume_run(const std::string& dir, const std::atomic<bool>& stop, bool show_progress);
+
+}  // namespace ffr

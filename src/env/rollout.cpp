@@ -1,0 +1,81 @@
+#include "env/rollout.hpp"
+
+#include <cstdio>
+#include <sstream>
+
+#include "env/env.hpp"
+#include "core/progress.hpp"
+
+namespace ffr {
+namespace {
+
+MeanSem field_mean_sem(const std::vector<EpisodeMetrics>& episodes, double EpisodeMetrics::*field) {
+  std::vector<double> values;
+  values.reserve(episodes.size());
+  for (const EpisodeMetrics& m : episodes) values.push_back(m.*field);
+  return mean_sem(values);
+}
+
+nlohmann::json mean_sem_json(const MeanSem& m) { return {{"mean", m.mean}, {"sem", m.sem}, {"n", m.n}}; }
+
+}  // namespace
+
+MetricsSummary summarize(const std::vector<EpisodeMetrics>& episodes, int seeds) {
+  MetricsSummary s;
+  s.congruence = field_mean_sem(episodes, &EpisodeMetrics::congruence);
+  s.average_time = field_mean_sem(episodes, &EpisodeMetrics::average_time);
+  s.conflict_rate = field_mean_sem(episodes, &EpisodeMetrics::conflict_rate);
+  std::vector<double> steps;
+  for (const EpisodeMetrics& m : episodes) steps.push_back(m.steps);
+  s.steps = mean_sem(steps);
+  s.episodes = static_cast<int>(episodes.size());
+  s.seeds = seeds;
+  return s;
+}
+
+nlohmann::json summary_to_json(const MetricsSummary& s) {
+  return {{"MC", mean_sem_json(s.congruence)}, {"AT", mean_sem_json(s.average_time)},
+          {"CR", mean_sem_json(s.conflict_rate)}, {"steps", mean_sem_json(s.steps)},
+          {"episodes", s.episodes}, {"seeds", s.seeds}};
+}
+
+std::string summary_table(const MetricsSummary& s) {
+  std::ostringstream out;
+  char line[128];
+  std::snprintf(line, sizeof line, "%-22s %10s %9s\n", "metric", "mean", "± SEM");
+  out << line;
+  const auto row = [&](const char* name, const MeanSem& m) {
+    std::snprintf(line, sizeof line, "%-22s %10.2f %9.2f\n", name, m.mean, m.sem);
+    out << line;
+  };
+  row("MC  congruence (%)", s.congruence);
+  row("AT  completion (s)", s.average_time);
+  row("CR  conflict rate (%)", s.conflict_rate);
+  row("episode length (steps)", s.steps);
+  out << s.episodes << " episodes, " << s.seeds << " seed" << (s.seeds == 1 ? "" : "s") << "\n";
+  return out.str();
+}
+
+RolloutResult run_rollout(std::shared_ptr<const Task> task, const EnvSettings& settings, Controller& controller,
+                          const RolloutOptions& options, bool show_progress) {
+  Env env(task, settings);
+  std::vector<float> actions(static_cast<std::size_t>(env.size()) * Env::kActionSize);
+  RolloutResult result;
+  Progress progress("rollout", options.episodes, "episodes");
+  for (int e = 0; e < options.episodes; ++e) {
+    const std::uint64_t seed = episode_seed(options.seed, 0, static_cast<std::uint64_t>(e));
+    EpisodeRecord record;
+    env.record_into(options.record ? &record : nullptr);
+    run_episode(env, controller, seed, actions);
+    result.seeds.push_back(seed);
+    result.metrics.push_back(env.metrics());
+    if (options.record) result.records.push_back(std::move(record));
+    if (show_progress) progress.update(e + 1);
+  }
+  env.record_into(nullptr);
+  result.summary = summarize(result.metrics, 1);
+  if (show_progress) progress.finish(options.episodes);
+  return result;
+}
+
+}  // namespace ffr

@@ -1,0 +1,48 @@
+#pragma once
+// Episodes of a controller on a task, the way every command scores one: episode e of a
+// rollout plays episode_seed(seed, 0, e), so any single episode can be re-run alone, and
+// the metrics are pooled as mean ± SEM.
+#include <cstdint>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "env/controller.hpp"
+#include "env/metrics.hpp"
+#include "env/record.hpp"
+#include "env/settings.hpp"
+#include "env/task.hpp"
+
+namespace ffr {
+
+/// Mean +- SEM of the reported metrics over episodes (and seeds).
+struct MetricsSummary {
+  MeanSem congruence, average_time, conflict_rate, steps;
+  int episodes = 0;
+  int seeds = 0;
+};
+MetricsSummary summarize(const std::vector<EpisodeMetrics>& episodes, int seeds);
+nlohmann::json summary_to_json(const MetricsSummary& s);
+/// A small fixed-width table of MC, AT and CR as mean +- SEM.
+std::string summary_table(const MetricsSummary& s);
+
+struct RolloutOptions {
+  int episodes = 10;
+  std::uint64_t seed = 1;
+  bool record = true;  ///< keep every episode's record (positions, links, events)
+};
+
+struct RolloutResult {
+  std::vector<std::uint64_t> seeds;  ///< per episode
+  std::vector<EpisodeMetrics> metrics;
+  std::vector<EpisodeRecord> records;
+  MetricsSummary summary;
+};
+
+/// Runs `options.episodes` episodes of `controller` on `task`; episode e uses
+/// episode_seed(seed, 0, e).
+RolloutResult run_rollout(std::shared_ptr<const Task> task, const EnvSettings& settings, Controller& controller,
+                          const RolloutOptions& options, bool show_progress);
+
+}  // namespace ffr
