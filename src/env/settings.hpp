@@ -23,16 +23,18 @@ struct WorldSettings {
   double module_friction = 0.0;  ///< Coulomb friction between module shells
   /// Restitution e of module-module contacts (SPEC §1, a consequence of conflicts): 0 is a
   /// dead stop, 1 a perfectly elastic bounce. Applied to contacts closing faster than
-  /// 0.1 v_max, so slow pushes stay resting contacts.
-  double restitution = 0.0;
+  /// 0.1 v_max, so slow pushes stay resting contacts. The default is the `bounce` preset's,
+  /// which the dilemma study chose (docs/results.md); `paper` sets 0.
+  double restitution = 0.5;
 };
 
-/// Optional faults (SPEC §1), all off by default.
+/// Optional faults (SPEC §1), off by default, and the impact consequence of conflicts.
 struct FaultSettings {
-  /// F_break (SPEC §1, impact): a latch breaks when its joint force exceeds this; 0 = never.
-  /// A break in the step of a collision with the broken latch's component is charged to
-  /// the module that hit (docs/formulas.md).
-  double latch_break_force = 0.0;
+  /// F_break (SPEC §1, impact): a latch breaks when its peak joint force over a control
+  /// step exceeds this; 0 = never. A break in the step of a collision with the broken
+  /// latch's component is charged to the module that hit (docs/formulas.md). The default
+  /// is the `bounce` preset's, which the dilemma study chose (docs/results.md); `paper` sets 0.
+  double latch_break_force = 15.0;
   int dead_motor_module = -1;      ///< module whose motor fails; -1 = none
   int dead_motor_step = 0;         ///< control step at which it fails
   double sensor_noise = 0.0;       ///< std. dev. of Gaussian noise on sensed positions
