@@ -35,12 +35,7 @@ for preset in "${presets[@]}"; do
   [[ -f data/configs/$preset.json ]] || { echo "error: no preset data/configs/$preset.json" >&2; exit 2; }
 done
 
-launch=()
-if [[ $ranks -gt 1 ]]; then
-  # Shared memory and loopback only; root is allowed because containers run as root.
-  launch=(env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-          mpirun --mca btl self,vader,tcp --mca btl_tcp_if_include lo --mca oob_tcp_if_include lo -np "$ranks")
-fi
+source scripts/mpi_launch.sh "$ranks"
 
 mkdir -p docs/data/study
 for preset in "${presets[@]}"; do

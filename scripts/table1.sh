@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Table 1 under the default settings (docs/results.md): every method on every task with
+# seeds 1..SEEDS, greedy and the planner beside them, at each module count of MODULES,
+# shared among RANKS MPI ranks (ffr compare --train-missing). Finished runs and evaluations
+# are reused, so an interrupted table continues where it stopped. Each count's table.csv is
+# copied to docs/data/table1/n<N>.csv as soon as it is finished.
+#
+#   scripts/table1.sh                          (N = 12 and 20, seeds 1-3, 2 ranks)
+#   MODULES="12" SEEDS=1 RANKS=1 scripts/table1.sh
+#
+# Extra `ffr compare` arguments can be given in COMPARE_ARGS; a variant of the table (say
+# one method with another setting) then needs its own TABLE_NAME, which names its runs'
+# folder runs/table1/n<N>-<name> and its CSV docs/data/table1/n<N>-<name>.csv.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+ffr=${FFR:-build/apps/ffr}
+out=${TABLE_OUT:-runs/table1}
+modules_list=${MODULES:-"12 20"}
+seeds=${SEEDS:-3}
+ranks=${RANKS:-2}
+methods=${METHODS:-appo,ippo1,ippo2,mfppo,copo}
+read -r -a compare_args <<<"${COMPARE_ARGS:-}"
+suffix=${TABLE_NAME:+-$TABLE_NAME}
+
+[[ -x $ffr ]] || { echo "error: $ffr is not built (run scripts/build.sh)" >&2; exit 2; }
+source scripts/mpi_launch.sh "$ranks"
+seed_list=$(seq -s, 1 "$seeds")
+
+mkdir -p docs/data/table1
+for modules in $modules_list; do
+  start=$(date +%s)
+  # One environment thread per run: the ranks already keep the cores busy.
+  "${launch[@]}" "$ffr" compare --task r2t,r2a,r2phi --modules "$modules" --methods "$methods" --seeds "$seed_list" \
+    --train-missing --set learn.env_threads=1 --policies "$out/n$modules$suffix/runs" --out "$out/n$modules$suffix" "${compare_args[@]}"
+  cp "$out/n$modules$suffix/table.csv" "docs/data/table1/n$modules$suffix.csv"
+  echo "table1: N = $modules$suffix done in $(( $(date +%s) - start )) s -> docs/data/table1/n$modules$suffix.csv"
+done
