@@ -9,7 +9,7 @@
 namespace ffr {
 namespace {
 
-/// The one list of every scalar planner setting (see env/settings_json.hpp);
+/// The one list of every scalar planner setting (see core/settings_json.hpp);
 /// planner.params is an object of strings and is read beside it.
 struct PlanSettingsFields {
   template <class Settings, class Visit>
