@@ -1,6 +1,7 @@
 // The files shipped in data/ are what the code would make, and load cleanly.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <string>
 
 #include "env/settings.hpp"
@@ -31,6 +32,29 @@ TEST(Data, DefaultConfigHoldsEveryDefault) {
   to_json(a, loaded);
   to_json(b, EnvSettings{});
   EXPECT_EQ(a, b);
+}
+
+// A preset is a point of the dilemma study: it must name every consequence of conflicts,
+// or a change of default would silently move it (the default became bounce after the study).
+TEST(Data, EveryConsequencePresetNamesAllThreeConsequences) {
+  struct Preset {
+    const char* name;
+    double break_force, restitution, conflict_cost;
+  };
+  for (const Preset& preset : {Preset{"paper", 0.0, 0.0, 0.0}, Preset{"impact", 15.0, 0.0, 0.0},
+                               Preset{"bounce", 15.0, 0.5, 0.0}, Preset{"cost", 0.0, 0.0, 0.3},
+                               Preset{"full", 15.0, 0.5, 0.1}}) {
+    const std::string file = std::string(FFR_SOURCE_DIR) + "/data/configs/" + preset.name + ".json";
+    std::ifstream in(file);
+    const nlohmann::json raw = nlohmann::json::parse(in);
+    EXPECT_TRUE(raw.at("faults").contains("latch_break_force")) << file;
+    EXPECT_TRUE(raw.at("world").contains("restitution")) << file;
+    EXPECT_TRUE(raw.at("reward").contains("c_c")) << file;
+    const EnvSettings loaded = load_env_settings(file, {});
+    EXPECT_EQ(loaded.faults.latch_break_force, preset.break_force) << file;
+    EXPECT_EQ(loaded.world.restitution, preset.restitution) << file;
+    EXPECT_EQ(loaded.reward.c_c, preset.conflict_cost) << file;
+  }
 }
 
 }  // namespace
