@@ -15,6 +15,7 @@ struct DatasetCommand {
   PlanOptions plan_options;
   std::string out;
   DatasetOptions dataset_options;
+  OverwriteOption overwrite;
 
   void operator()() const;
 };
@@ -25,6 +26,7 @@ void DatasetCommand::operator()() const {
   for (EnvSettings& e : each) e = planner_episode_settings(e);
   const EnvSettings& s = each.front();
   const PlanSettings p = plan_options.resolve();
+  const OutputLock claim = claim_output_file(out, overwrite.existing());
   std::vector<std::shared_ptr<const Task>> task_list;
   for (const EnvSettings& e : each) task_list.push_back(std::make_shared<const Task>(make_task(e.task, e.world.radius)));
   PlanningController controller(p);
@@ -54,6 +56,7 @@ void add_dataset(CLI::App& app, Run& run) {
   dataset->add_option("--seed", c->dataset_options.seed, "Run seed (episode e of task k uses a seed derived from it)")
       ->capture_default_str();
   dataset->add_option("--out", c->out, "HDF5 file to write (atomically)")->required();
+  c->overwrite.add_to(*dataset);
   dataset->callback([&run, c] { run = [c] { (*c)(); }; });
 }
 

@@ -3,7 +3,6 @@
 
 #include "analysis/rollout.hpp"
 #include "commands.hpp"
-#include "core/file_io.hpp"
 #include "env/observation.hpp"
 #include "learn/policy.hpp"
 
@@ -16,13 +15,13 @@ struct EvalCommand {
   std::string policy, out;
   RolloutOptions ro{20, 1, false};
   bool deterministic = false, render = false;
+  OverwriteOption overwrite;
 
   void operator()() const;
 };
 
 void EvalCommand::operator()() const {
   const std::string file = checkpoint_path(policy);
-  if (!out.empty()) ensure_writable_dir(out);
   // The policy's own settings are the base (or --config's, when given); the command
   // line changes the task or termination on top of them.
   EnvSettings s;
@@ -36,12 +35,13 @@ void EvalCommand::operator()() const {
   }
   PolicyController controller(file, deterministic, observation_size(s.observation));
   auto task = std::make_shared<const Task>(make_task(s.task, s.world.radius));
-  RolloutOptions opts = ro;
-  opts.record = render;
-  const RolloutResult result = run_rollout(task, s, controller, opts, true);
   const std::string run_dir =
       std::filesystem::is_directory(policy) ? policy : std::filesystem::path(policy).parent_path().string();
   const std::string dir = out.empty() ? run_dir + "/eval_" + task->name + "_seed" + std::to_string(ro.seed) : out;
+  const OutputLock claim = claim_output_dir(dir, overwrite.existing());
+  RolloutOptions opts = ro;
+  opts.record = render;
+  const RolloutResult result = run_rollout(task, s, controller, opts, true);
   std::printf("policy %s · task %s · %s · seed %llu\n%s", file.c_str(), task->name.c_str(),
               deterministic ? "deterministic" : "stochastic", static_cast<unsigned long long>(ro.seed),
               summary_table(result.summary).c_str());
@@ -63,6 +63,7 @@ void add_eval(CLI::App& app, Run& run) {
   eval->add_flag("--deterministic", c->deterministic, "Act with the policy's mean instead of sampling");
   eval->add_flag("--render", c->render, "Also write each episode's film strip and GIF");
   eval->add_option("--out", c->out, "Output folder (default: eval_<task>_seed<K> in the policy's run folder)");
+  c->overwrite.add_to(*eval);
   eval->callback([&run, c] { run = [c] { (*c)(); }; });
 }
 

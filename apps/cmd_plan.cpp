@@ -1,5 +1,6 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "analysis/planning_controller.hpp"
 #include "analysis/rollout.hpp"
@@ -18,6 +19,7 @@ struct PlanCommand {
   std::string out;
   RolloutOptions ro{.episodes = 1};
   bool render = false;
+  OverwriteOption overwrite;
 
   void operator()() const;
 };
@@ -26,7 +28,8 @@ void PlanCommand::operator()() const {
   const EnvSettings s = planner_episode_settings(options.resolve());
   const PlanSettings p = plan_options.resolve();
   if (render && out.empty()) throw Error("--render needs --out");
-  if (!out.empty()) ensure_writable_dir(out);
+  std::optional<OutputLock> claim;
+  if (!out.empty()) claim.emplace(claim_output_dir(out, overwrite.existing()));
   auto task = std::make_shared<const Task>(make_task(s.task, s.world.radius));
   PlanningController controller(p);
   RolloutOptions opts = ro;
@@ -65,6 +68,7 @@ void add_plan(CLI::App& app, Run& run) {
       ->capture_default_str();
   plan->add_option("--out", c->out, "Output folder: settings, plans, metrics, summary, episode records");
   plan->add_flag("--render", c->render, "Also write each episode's film strip and GIF (needs --out)");
+  c->overwrite.add_to(*plan);
   plan->callback([&run, c] { run = [c] { (*c)(); }; });
 }
 

@@ -1,9 +1,9 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "analysis/rollout.hpp"
 #include "commands.hpp"
-#include "core/file_io.hpp"
 
 namespace ffr::cli {
 namespace {
@@ -13,6 +13,7 @@ struct RolloutCommand {
   SettingsOptions options;
   std::string controller = "greedy", out;
   RolloutOptions ro;
+  OverwriteOption overwrite;
 
   void operator()() const;
 };
@@ -20,7 +21,8 @@ struct RolloutCommand {
 void RolloutCommand::operator()() const {
   const EnvSettings s = options.resolve();
   auto c = make_controller(controller);
-  if (!out.empty()) ensure_writable_dir(out);
+  std::optional<OutputLock> claim;
+  if (!out.empty()) claim.emplace(claim_output_dir(out, overwrite.existing()));
   auto task = std::make_shared<const Task>(make_task(s.task, s.world.radius));
   RolloutOptions opts = ro;
   opts.record = !out.empty();
@@ -43,6 +45,7 @@ void add_rollout(CLI::App& app, Run& run) {
   rollout->add_option("--episodes", c->ro.episodes, "Episodes")->check(CLI::Range(1, 100000))->capture_default_str();
   rollout->add_option("--seed", c->ro.seed, "Run seed (episode e uses a seed derived from it)")->capture_default_str();
   rollout->add_option("--out", c->out, "Output folder for metrics, summary and episode records");
+  c->overwrite.add_to(*rollout);
   rollout->callback([&run, c] { run = [c] { (*c)(); }; });
 }
 

@@ -12,6 +12,7 @@ struct TrainCommand {
   SettingsOptions options;
   std::string algo, out, resume, warm_start;
   double alpha = 0;
+  OverwriteOption overwrite;
   std::int64_t steps = 0;
   std::uint64_t seed = 1;
   CLI::App* command = nullptr;
@@ -30,7 +31,8 @@ void TrainCommand::operator()() const {
     if (command->count("--alpha") > 0) overrides.push_back("learn.alpha=" + std::to_string(alpha));
     if (steps > 0) overrides.push_back("learn.steps=" + std::to_string(steps));
     if (!warm_start.empty()) overrides.push_back("learn.warm_start=" + warm_start);
-    outcome = train_new_run(load_run_settings(options.config, overrides), seed, out, stop_on_signal(), true);
+    outcome = train_new_run(load_run_settings(options.config, overrides), seed, out,
+                            overwrite.existing(), stop_on_signal(), true);
   }
   const std::string dir = resume.empty() ? out : resume;
   if (!outcome.finished) {
@@ -56,7 +58,9 @@ void add_train(CLI::App& app, Run& run) {
                        ->check(CLI::ExistingFile);
   auto* out_opt = train->add_option("--out", c->out, "Run folder (settings, metrics.csv, checkpoint.pt)");
   auto* resume_opt = train->add_option("--resume", c->resume, "Continue the run in this folder")->check(CLI::ExistingDirectory);
+  auto* overwrite_opt = c->overwrite.add_to(*train);
   out_opt->excludes(resume_opt);
+  overwrite_opt->excludes(resume_opt);
   warm_opt->excludes(resume_opt);
   train->callback([&run, c] { run = [c] { (*c)(); }; });
 }

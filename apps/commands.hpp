@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "analysis/experiment.hpp"
+#include "core/output_folder.hpp"
 #include "env/settings.hpp"
 #include "plan/plan_settings.hpp"
 
@@ -76,6 +77,19 @@ struct AnalysisOptions {
   /// --out, or runs/<analysis>-<task> when it is not given.
   std::string out_or(const std::string& analysis, const std::string& task) const;
 };
+
+/// --overwrite: without it a command refuses an output folder that already holds files (or
+/// an output file that exists); with it, it replaces what it writes there.
+struct OverwriteOption {
+  bool overwrite = false;
+
+  CLI::Option* add_to(CLI::App& command);
+  ExistingOutput existing() const { return overwrite ? ExistingOutput::replace : ExistingOutput::refuse; }
+};
+
+/// Makes every integer option of `app` and its subcommands refuse a value beyond 64 bits,
+/// and a negative value of an unsigned one: CLI11 would saturate or wrap them silently.
+void refuse_integer_overflow(CLI::App& app);
 
 /// Splits a comma-separated list ("r2t,r2a"); throws Error naming `flag` on an empty item.
 std::vector<std::string> split_list(const std::string& list, const std::string& flag);

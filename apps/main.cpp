@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   ffr::cli::add_compare(app, run);
   ffr::cli::add_sweep_alpha(app, run);
   ffr::cli::add_analyze(app, run);
+  ffr::cli::refuse_integer_overflow(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,3 +1,5 @@
+#include <charconv>
+#include <cstdint>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
@@ -15,6 +17,32 @@ void SettingsOptions::add_to(CLI::App& command) {
   command.add_option("--modules", modules, "Number of modules (built-in shapes)")->check(CLI::Range(1, 64));
   command.add_option("--termination", termination, "Termination: distributed, global or fixed")
       ->check(CLI::IsMember({"distributed", "global", "fixed"}));
+}
+
+void refuse_integer_overflow(CLI::App& app) {
+  for (CLI::Option* option : app.get_options()) {
+    const std::string type = option->get_type_name();
+    const auto is = [&](const std::string& name) { return type == name || type.rfind(name + ":", 0) == 0; };
+    const bool is_unsigned = is("UINT");
+    if (!is_unsigned && !is("INT")) continue;
+    option->check(CLI::Validator(
+        [is_unsigned](const std::string& text) -> std::string {
+          if (is_unsigned && !text.empty() && text.front() == '-') return "Value " + text + " must not be negative";
+          // Anything else from_chars cannot read is left to CLI11's own conversion and message.
+          const char* const last = text.data() + text.size();
+          std::int64_t as_signed = 0;
+          std::uint64_t as_unsigned = 0;
+          const std::errc error = is_unsigned ? std::from_chars(text.data(), last, as_unsigned).ec
+                                              : std::from_chars(text.data(), last, as_signed).ec;
+          return error == std::errc::result_out_of_range ? "Value " + text + " does not fit in 64 bits" : "";
+        },
+        ""));
+  }
+  for (CLI::App* command : app.get_subcommands(std::function<bool(CLI::App*)>{})) refuse_integer_overflow(*command);
+}
+
+CLI::Option* OverwriteOption::add_to(CLI::App& command) {
+  return command.add_flag("--overwrite", overwrite, "Write into --out even when it already holds results (they are replaced)");
 }
 
 std::vector<std::string> SettingsOptions::all_overrides() const {

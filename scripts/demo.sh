@@ -8,4 +8,4 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/build.sh" "$root/build"
 "$root/build/apps/ffr" eval --policy "$root/data/policies/appo-r2t" \
   --config "$root/data/configs/default.json" --task r2t --episodes 10 --seed 1 --deterministic --render \
-  --out "$root/runs/demo"
+  --overwrite --out "$root/runs/demo"

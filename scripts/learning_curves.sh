@@ -36,7 +36,7 @@ for task in $tasks; do
       else
         "$ffr" train --algo "$algo" --task "$task" --seed "$seed" --out "$run" "${train_args[@]}"
       fi
-      "$ffr" eval --policy "$run" --episodes 20 --seed "$eval_seed" --deterministic | tee "$run/eval.txt"
+      "$ffr" eval --policy "$run" --episodes 20 --seed "$eval_seed" --deterministic --overwrite | tee "$run/eval.txt"
     done
   done
 done

@@ -206,7 +206,7 @@ TEST(SweepAlpha, BadGridsAreErrors) {
 
 TEST(Experiment, RunFolderWithOtherSettingsIsAnError) {
   const fs::path out = scratch("mismatch");
-  Experiment ex(out.string(), "test", never, false);
+  Experiment ex(out.string(), "test", "ffr test", never, false);
   RunRequest run = fixed_alpha_run(tiny_run(), 0.5, (out / "runs").string(), 1);
   run.settings.learn.steps = 1;
   ASSERT_TRUE(ex.ensure_trained(run));

@@ -98,7 +98,7 @@ CompareResult run_compare(const CompareOptions& o, const std::atomic<bool>& stop
     throw Error("no trained policy for " + names + " in " + o.policies.policies +
                 " (train them with ffr train, or pass --train-missing)");
   }
-  Experiment ex(o.out, o.invocation, stop, show_progress);
+  Experiment ex(o.out, "compare", o.invocation, stop, show_progress);
   // The policies of `method` with these seeds on task `env`, trained where missing and
   // evaluated; nullopt when stopped.
   const auto policy_row = [&](const EnvSettings& env, const std::string& method,
@@ -149,7 +149,6 @@ CompareResult run_compare(const CompareOptions& o, const std::atomic<bool>& stop
   for (const CompareRow& r : result.rows) rows.push_back(row_json(r));
   for (const EnvSettings& env : o.tasks) tasks.push_back(env);
   const nlohmann::json details = {
-      {"analysis", "compare"},
       {"tasks", tasks},
       {"methods", o.methods},
       {"policies", o.policies.policies},

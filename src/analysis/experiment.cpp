@@ -105,6 +105,24 @@ RunRequest named_run(const RunSettings& base, const std::string& algo, const std
   return run;
 }
 
+/// What in `out` is not an earlier result of `analysis` ("" when nothing is): another
+/// analysis' results, a training run or a rollout's records. Its own earlier results are
+/// what a rerun reuses.
+std::string foreign_results(const std::string& out, const std::string& analysis) {
+  const fs::path dir(out);
+  if (fs::exists(dir / "checkpoint.pt")) return "a training run (checkpoint.pt)";
+  if (fs::exists(dir / "settings.json")) return "the records of a run (settings.json)";
+  if (!fs::exists(dir / "manifest.json")) return "";
+  std::string other;
+  try {
+    other = read_json((dir / "manifest.json").string()).value("analysis", "");
+  } catch (const std::exception&) {
+    return "a manifest.json that no analysis wrote";
+  }
+  if (other == analysis) return "";
+  return other.empty() ? "a manifest.json that no analysis wrote" : "the results of the " + other + " analysis (manifest.json)";
+}
+
 /// What a variant adds to a cache key: nothing for the default, so older caches stay valid.
 void add_variant(nlohmann::json& key, const EpisodeVariant& variant) {
   if (variant.change.modules != 0) key["change"] = {{"modules", variant.change.modules}, {"at_step", variant.change.at_step}};
@@ -118,9 +136,29 @@ std::string change_label(const ModuleChange& change) {
          std::to_string(change.at_step);
 }
 
-Experiment::Experiment(std::string out, std::string invocation, const std::atomic<bool>& stop, bool show_progress)
-    : out_(std::move(out)), invocation_(std::move(invocation)), stop_(stop), show_progress_(show_progress) {
-  ensure_writable_dir(out_);
+Experiment::Experiment(std::string out, std::string analysis, std::string invocation, const std::atomic<bool>& stop,
+                       bool show_progress)
+    : out_(std::move(out)),
+      analysis_(std::move(analysis)),
+      invocation_(std::move(invocation)),
+      stop_(stop),
+      show_progress_(show_progress) {
+  // The root claims the folder for the whole job; every rank learns whether it could.
+  const ProcessGroup& group = ProcessGroup::world();
+  std::string refusal;
+  if (group.is_root()) {
+    try {
+      lock_.emplace(claim_output_dir(out_, ExistingOutput::replace));
+      if (const std::string held = foreign_results(out_, analysis_); !held.empty()) {
+        refusal = "output folder '" + out_ + "' holds " + held + "; write the " + analysis_ +
+                  " analysis into another --out";
+      }
+    } catch (const Error& e) {
+      refusal = e.what();
+    }
+  }
+  if (group.size() > 1) refusal = group.broadcast(refusal);
+  if (!refusal.empty()) throw RankFailure(refusal);
 }
 
 bool Experiment::share(std::size_t items, const std::function<bool(std::size_t)>& work) {
@@ -305,6 +343,7 @@ PlotStatus Experiment::write_results(const std::string& name, const std::string&
   const std::string stem = (fs::path(out_) / name).string();
   write_file_atomic(stem + ".csv", csv);
   const PlotStatus status = write_plot(plot, stem);
+  details["analysis"] = analysis_;
   details["invocation"] = invocation_;
   details["runs"] = runs_;
   details["work"] = work_json(counts_);
@@ -330,7 +369,7 @@ bool Experiment::train(const std::string& dir, std::uint64_t seed, const RunSett
   const bool resumed = settings == nullptr;
   if (!resumed) note("training " + dir);
   const bool finished = (resumed ? resume_run(dir, stop_, show_progress_)
-                                 : train_new_run(*settings, seed, dir, stop_, show_progress_))
+                                 : train_new_run(*settings, seed, dir, ExistingOutput::replace, stop_, show_progress_))
                             .finished;
   ++(resumed ? counts_.resumed : counts_.trained);
   record_run(dir, seed, std::string(resumed ? "resumed" : "trained") + (finished ? "" : ", interrupted"));

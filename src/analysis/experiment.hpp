@@ -7,12 +7,14 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "analysis/plot.hpp"
 #include "analysis/rollout.hpp"
+#include "core/output_folder.hpp"
 #include "env/module_change.hpp"
 #include "learn/learn_settings.hpp"
 #include "plan/plan_settings.hpp"
@@ -85,9 +87,13 @@ struct AnalysisOutcome {
 /// The book-keeping of one analysis writing into one output folder.
 class Experiment {
  public:
-  /// `invocation` (the command and its options) goes into the manifest; `stop` interrupts
-  /// training between iterations, and the analyses check it between units of work.
-  Experiment(std::string out, std::string invocation, const std::atomic<bool>& stop, bool show_progress);
+  /// Claims `out` (locked while the analysis runs; refused with Error when it holds another
+  /// analysis' results, a training run or a rollout's records; its own earlier results are
+  /// reused). `analysis` (its name) and `invocation` (the command and its options) go into
+  /// the manifest; `stop` interrupts training between iterations, and the analyses check
+  /// it between units of work.
+  Experiment(std::string out, std::string analysis, std::string invocation, const std::atomic<bool>& stop,
+             bool show_progress);
 
   /// Under MPI with more than one rank: `work(k)` for this rank's items k of `items` (dealt
   /// round-robin), then a wait for every rank. The analysis then goes on at the root alone,
@@ -164,7 +170,8 @@ class Experiment {
   bool train(const std::string& dir, std::uint64_t seed, const RunSettings* settings);
   void record_run(const std::string& dir, std::uint64_t seed, const std::string& status);
 
-  std::string out_, invocation_;
+  std::string out_, analysis_, invocation_;
+  std::optional<OutputLock> lock_;  ///< held by the root for the whole analysis
   const std::atomic<bool>& stop_;
   bool show_progress_;
   WorkCounts counts_;

@@ -59,7 +59,7 @@ PlotSpec generalize_plot(const GeneralizeOptions& o, const GeneralizeResult& r) 
 
 GeneralizeResult run_generalize(const GeneralizeOptions& o, const std::atomic<bool>& stop, bool show_progress) {
   check_module_counts(o);
-  Experiment ex(o.out, o.invocation, stop, show_progress);
+  Experiment ex(o.out, "generalize", o.invocation, stop, show_progress);
   GeneralizeResult result;
   if (!ex.root_only()) return ended_early<GeneralizeResult>(ex);  // under MPI the root does all of it
   const std::string train_name = make_task(o.train.task, o.train.world.radius).name;
@@ -91,7 +91,6 @@ GeneralizeResult run_generalize(const GeneralizeOptions& o, const std::atomic<bo
   nlohmann::json tasks_json = nlohmann::json::array();
   for (const auto& [name, env] : tasks) tasks_json.push_back({{"task", name}, {"settings", env}});
   const nlohmann::json details = {
-      {"analysis", "generalize"},
       {"method", o.policy.method},
       {"policies", policies},
       {"seeds", o.policy.seeds},

@@ -85,7 +85,7 @@ PlotSpec scale_plot(const ScaleOptions& o, const ScaleResult& r) {
 
 ScaleResult run_scale(const ScaleOptions& o, const std::atomic<bool>& stop, bool show_progress) {
   check_options(o);
-  Experiment ex(o.out, o.invocation, stop, show_progress);
+  Experiment ex(o.out, "scale", o.invocation, stop, show_progress);
   ScaleResult result;
   if (!ex.root_only()) return ended_early<ScaleResult>(ex);  // under MPI the root does all of it
   std::vector<std::string> policies;
@@ -114,7 +114,6 @@ ScaleResult run_scale(const ScaleOptions& o, const std::atomic<bool>& stop, bool
   result.work = ex.counts();
   if (!collected) return result;
   const nlohmann::json details = {
-      {"analysis", "scale"},
       {"method", o.policy.method},
       {"policies", policies},
       {"seeds", o.policy.seeds},

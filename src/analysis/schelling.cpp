@@ -135,7 +135,7 @@ void MixedPopulationController::act(const Env& env, std::span<float> actions) {
 }
 
 SchellingResult run_schelling(const SchellingOptions& o, const std::atomic<bool>& stop, bool show_progress) {
-  Experiment ex(o.out, o.invocation, stop, show_progress);
+  Experiment ex(o.out, "schelling", o.invocation, stop, show_progress);
   SchellingResult result;
   const EnvSettings& env_settings = o.base.env;
   auto task = std::make_shared<const Task>(make_task(env_settings.task, env_settings.world.radius));
@@ -190,7 +190,6 @@ SchellingResult run_schelling(const SchellingOptions& o, const std::atomic<bool>
                                            [&] { return planner_payoffs(o.planner, task, env_settings, o.test.seed); }));
   }
   const nlohmann::json details = {
-      {"analysis", "schelling"},
       {"settings", run_settings_to_json(o.base)},
       {"seed", o.seed},
       {"policies", policies},

@@ -66,7 +66,7 @@ nlohmann::json reference_json(const SweepReference& r) {
 SweepResult run_sweep_alpha(const SweepOptions& o, const std::atomic<bool>& stop, bool show_progress) {
   check_alphas(o.alphas);
   if (o.seeds.empty()) throw Error("the alpha sweep needs at least one seed");
-  Experiment ex(o.out, o.invocation, stop, show_progress);
+  Experiment ex(o.out, "sweep-alpha", o.invocation, stop, show_progress);
   const std::string runs = (fs::path(o.out) / "runs").string();
   SweepResult result;
   nlohmann::json points = nlohmann::json::array();
@@ -132,7 +132,6 @@ SweepResult run_sweep_alpha(const SweepOptions& o, const std::atomic<bool>& stop
   nlohmann::json references = nlohmann::json::array();
   for (const SweepReference& r : result.references) references.push_back(reference_json(r));
   const nlohmann::json details = {
-      {"analysis", "sweep-alpha"},
       {"settings", run_settings_to_json(o.base)},
       {"alphas", o.alphas},
       {"seeds", o.seeds},

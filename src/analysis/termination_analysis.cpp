@@ -60,7 +60,7 @@ PlotSpec termination_plot(const TerminationOptions& o, const TerminationResult& 
 
 TerminationResult run_termination(const TerminationOptions& o, const std::atomic<bool>& stop, bool show_progress) {
   check_steps(o.fixed_steps);
-  Experiment ex(o.out, o.invocation, stop, show_progress);
+  Experiment ex(o.out, "termination", o.invocation, stop, show_progress);
   TerminationResult result;
   if (!ex.root_only()) return ended_early<TerminationResult>(ex);  // under MPI the root does all of it
   std::vector<std::string> policies;
@@ -85,7 +85,6 @@ TerminationResult run_termination(const TerminationOptions& o, const std::atomic
   if (!collected) return result;
   if (o.planner.enabled) result.planner = ex.evaluate_planner(o.planner, o.env, o.test.seed).summary;
   const nlohmann::json details = {
-      {"analysis", "termination"},
       {"method", o.policy.method},
       {"policies", policies},
       {"seeds", o.policy.seeds},

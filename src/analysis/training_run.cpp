@@ -17,7 +17,8 @@ TrainingOutcome train(Trainer& trainer, const std::atomic<bool>& stop, bool show
 }  // namespace
 
 TrainingOutcome train_new_run(const RunSettings& settings, std::uint64_t seed, const std::string& dir,
-                              const std::atomic<bool>& stop, bool show_progress) {
+                              ExistingOutput existing, const std::atomic<bool>& stop, bool show_progress) {
+  const OutputLock lock = claim_output_dir(dir, existing, "continue its run with ffr train --resume " + dir);
   Trainer trainer(settings, seed, dir);
   if (const std::string& demos = settings.learn.warm_start; !demos.empty()) {
     const CloningStats c = warm_start_from_file(trainer, demos);
@@ -30,6 +31,7 @@ TrainingOutcome train_new_run(const RunSettings& settings, std::uint64_t seed, c
 }
 
 TrainingOutcome resume_run(const std::string& dir, const std::atomic<bool>& stop, bool show_progress) {
+  const OutputLock lock = claim_output_dir(dir, ExistingOutput::replace);
   const std::unique_ptr<Trainer> trainer = Trainer::resume(dir);
   const LearnSettings& l = trainer->settings().learn;
   if (!l.warm_start.empty() && l.warm_start_bc_coef > 0) trainer->set_demonstrations(read_demonstrations(l.warm_start));

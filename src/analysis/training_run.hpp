@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <string>
 
+#include "core/output_folder.hpp"
 #include "learn/learn_settings.hpp"
 
 namespace ffr {
@@ -17,12 +18,14 @@ struct TrainingOutcome {
 /// Trains a new run in `dir` with `settings` and `seed`: the actor is cloned from the
 /// demonstrations settings.learn.warm_start names (when it names any), then PPO runs
 /// until the budget is spent or `stop` turns true. The checkpoint in `dir` is current
-/// either way. With show_progress, notes and the progress line go to stderr.
+/// either way. `dir` is locked while the run trains (claim_output_dir), and with
+/// ExistingOutput::refuse a folder that holds files is refused before anything is written.
+/// With show_progress, notes and the progress line go to stderr.
 TrainingOutcome train_new_run(const RunSettings& settings, std::uint64_t seed, const std::string& dir,
-                              const std::atomic<bool>& stop, bool show_progress);
+                              ExistingOutput existing, const std::atomic<bool>& stop, bool show_progress);
 
-/// Continues the run saved in `dir` the same way; its demonstrations are read again for
-/// the decaying cloning term (the clone itself is in the checkpoint).
+/// Continues the run saved in `dir` the same way, with `dir` locked; its demonstrations
+/// are read again for the decaying cloning term (the clone itself is in the checkpoint).
 TrainingOutcome resume_run(const std::string& dir, const std::atomic<bool>& stop, bool show_progress);
 
 }  // namespace ffr

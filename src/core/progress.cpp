@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -37,13 +38,15 @@ void Progress::finish(std::int64_t done, const std::string& extra) { print(done,
 void Progress::print(std::int64_t done, const std::string& extra, bool final_line) {
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double rate = elapsed > 0 ? static_cast<double>(done) / elapsed : 0.0;
-  const double fraction = total_ > 0 ? static_cast<double>(done) / static_cast<double>(total_) : 1.0;
+  // Work done in whole units (a training iteration) may pass the total: the line says so
+  // in its counts, never in a percentage above 100 or a negative ETA.
+  const double fraction = total_ > 0 ? std::min(1.0, static_cast<double>(done) / static_cast<double>(total_)) : 1.0;
   std::string line = label_ + " " + std::to_string(done) + "/" + std::to_string(total_) + " " + unit_;
   char numbers[96];
   std::snprintf(numbers, sizeof numbers, " (%.0f%%) · %.3g %s/s · ", 100.0 * fraction, rate, unit_.c_str());
   line += numbers;
   line += final_line ? "took " + format_duration(elapsed)
-                     : "ETA " + format_duration(rate > 0 ? static_cast<double>(total_ - done) / rate : 0.0);
+                     : "ETA " + format_duration(rate > 0 ? static_cast<double>(std::max<std::int64_t>(total_ - done, 0)) / rate : 0.0);
   if (!extra.empty()) line += " · " + extra;
   if (terminal_) std::fprintf(stderr, "\r\033[K%s%s", line.c_str(), final_line ? "\n" : "");
   else std::fprintf(stderr, "%s\n", line.c_str());

@@ -1,4 +1,6 @@
 #pragma once
+#include <cstdint>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <type_traits>
@@ -14,12 +16,29 @@ namespace ffr {
 /// Throws Error "setting 'KEY' = VALUE is out of range: RULE" unless `condition` holds.
 void require_setting(bool condition, const std::string& key, const std::string& rule, double value);
 
+/// Whether the JSON integer `value` is a value of T: nlohmann would narrow it silently.
+template <class T>
+bool integer_fits(const nlohmann::json& value) {
+  constexpr auto max = static_cast<std::uint64_t>(std::numeric_limits<T>::max());
+  if (value.is_number_unsigned()) return value.get<std::uint64_t>() <= max;
+  const auto x = value.get<std::int64_t>();
+  if constexpr (std::is_unsigned_v<T>) return x >= 0 && static_cast<std::uint64_t>(x) <= max;
+  else return x >= static_cast<std::int64_t>(std::numeric_limits<T>::min()) && x <= static_cast<std::int64_t>(max);
+}
+
 template <class T>
 void read_setting(const nlohmann::json& value, const std::string& key, T& field) {
   bool ok;
   const char* expected;
   if constexpr (std::is_same_v<T, bool>) ok = value.is_boolean(), expected = "true or false";
-  else if constexpr (std::is_integral_v<T>) ok = value.is_number_integer(), expected = "an integer";
+  else if constexpr (std::is_integral_v<T>) {
+    ok = value.is_number_integer(), expected = "an integer";
+    if (ok && !integer_fits<T>(value)) {
+      throw Error("setting '" + key + "' = " + value.dump() + " does not fit its type (" +
+                  std::to_string(std::numeric_limits<T>::min()) + " to " + std::to_string(std::numeric_limits<T>::max()) +
+                  ")");
+    }
+  }
   else if constexpr (std::is_floating_point_v<T>) ok = value.is_number(), expected = "a number";
   else ok = value.is_string(), expected = "a string";
   if (!ok) throw Error("setting '" + key + "' must be " + expected + ", got " + value.dump());

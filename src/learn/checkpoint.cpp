@@ -1,10 +1,10 @@
 #include "learn/checkpoint.hpp"
 
-#include <unistd.h>
-
 #include <filesystem>
+#include <sstream>
 
 #include "core/error.hpp"
+#include "core/file_io.hpp"
 
 namespace ffr {
 namespace {
@@ -27,15 +27,15 @@ void write_checkpoint(const std::string& path, const CheckpointInfo& info, const
                                {"history", info.history}};
   archive.write("meta", c10::IValue(meta.dump()));
   learner.save(archive);
-  const std::string temporary = path + ".tmp." + std::to_string(::getpid());
+  // Serialised in memory, then written by write_file_atomic: libtorch's own file writer
+  // aborts the process (from a destructor) when a write fails, e.g. on a full disk.
+  std::ostringstream bytes;
   try {
-    archive.save_to(temporary);
-  } catch (const c10::Error&) {
-    throw Error("cannot write checkpoint '" + path + "'");
+    archive.save_to(bytes);
+  } catch (const c10::Error& e) {
+    throw Error("cannot serialise checkpoint '" + path + "': " + e.what_without_backtrace());
   }
-  std::error_code ec;
-  std::filesystem::rename(temporary, path, ec);
-  if (ec) throw Error("cannot write checkpoint '" + path + "': " + ec.message());
+  write_file_atomic(path, bytes.str());
 }
 
 CheckpointInfo read_checkpoint(const std::string& path, torch::serialize::InputArchive& archive) {

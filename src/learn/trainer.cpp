@@ -93,6 +93,15 @@ bool Trainer::run(const std::atomic<bool>& stop, bool show_progress) {
                                               {"versions", versions_json()},
                                               {"created", utc_timestamp()}});
   const std::int64_t budget = settings_.learn.steps;
+  // Training spends whole iterations, so a budget below one is rounded up to one.
+  const std::int64_t iteration_capacity = static_cast<std::int64_t>(settings_.env.episode.t_max) * env_->agents();
+  if (show_progress && agent_steps_ < budget && budget - agent_steps_ < iteration_capacity) {
+    std::fprintf(stderr,
+                 "train: %lld agent-steps remain of the budget, less than one iteration (up to %lld: t_max %d x %d "
+                 "agents); one whole iteration runs\n",
+                 static_cast<long long>(budget - agent_steps_), static_cast<long long>(iteration_capacity),
+                 settings_.env.episode.t_max, env_->agents());
+  }
   Progress progress("train", budget, "agent-steps");
   while (agent_steps_ < budget && !stop.load()) {
     const nlohmann::json row = iterate();
