@@ -11,6 +11,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -156,36 +157,56 @@ std::string seeded_metrics(const fs::path& run) {
   return kept;
 }
 
+/// Starts `ffr ARGS` and kills it with SIGKILL as soon as `ready()` holds. Returns false
+/// when the command ended before (or `ready` did not hold within two minutes).
+bool kill_when(const std::string& args, const std::function<bool()>& ready) {
+  const pid_t child = ::fork();
+  if (child < 0) return false;
+  if (child == 0) {
+    const std::string command = std::string("exec ") + FFR_BINARY + " " + args + " >/dev/null 2>&1";
+    ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  int status = 0;
+  while (!ready() && std::chrono::steady_clock::now() < deadline && ::waitpid(child, &status, WNOHANG) == 0) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ::kill(child, SIGKILL);
+  return ::waitpid(child, &status, 0) == child && WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
+}
+
 TEST_F(Reliability, KilledWithSigkillAndResumedEqualsUninterrupted) {
   const std::string budget = " --steps 24000 ";
   const fs::path whole = folder_ / "whole", killed = folder_ / "killed";
   ASSERT_EQ(ffr_run("train " + kSmallRun + budget + "--out " + whole.string()).status, 0);
 
-  const pid_t child = ::fork();
-  ASSERT_GE(child, 0);
-  if (child == 0) {
-    const std::string args = kSmallRun + budget + "--out " + killed.string();
-    ::execl("/bin/sh", "sh", "-c", (std::string("exec ") + FFR_BINARY + " train " + args + " 2>/dev/null").c_str(),
-            static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  // Kill it once a few iterations are saved, at no particular point of the next one.
-  const auto saved_rows = [&] {
+  // Killed once a few iterations are saved, at no particular point of the next one.
+  const auto three_saved = [&] {
     const std::string csv = contents(killed / "metrics.csv");
-    return std::count(csv.begin(), csv.end(), '\n') - 1;
+    return std::count(csv.begin(), csv.end(), '\n') > 3;
   };
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (saved_rows() < 3 && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  ::kill(child, SIGKILL);
-  int status = 0;
-  ASSERT_EQ(::waitpid(child, &status, 0), child);
-  ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before it could be killed; raise its budget";
+  ASSERT_TRUE(kill_when("train " + kSmallRun + budget + "--out " + killed.string(), three_saved))
+      << "the run finished before it could be killed; raise its budget";
 
   const Outcome resumed = ffr_run("train --resume " + killed.string());
   ASSERT_EQ(resumed.status, 0) << resumed.output;
   EXPECT_EQ(seeded_metrics(killed), seeded_metrics(whole));
+}
+
+TEST_F(Reliability, KilledWhileWritingADatasetLeavesThePreviousFile) {
+  const fs::path file = folder_ / "demos.h5";
+  ASSERT_EQ(ffr_run("dataset --task r2t --episodes 1 --out " + file.string()).status, 0);
+  const std::string before = contents(file);
+  // The new dataset is written into a temporary beside the file; kill it mid-write.
+  const auto writing = [&] {
+    for (const fs::directory_entry& entry : fs::directory_iterator(folder_)) {
+      if (entry.path().filename().string().starts_with("demos.h5.tmp.") && entry.file_size() > 0) return true;
+    }
+    return false;
+  };
+  ASSERT_TRUE(kill_when("dataset --task r2t --episodes 20 --seed 2 --overwrite --out " + file.string(), writing));
+  EXPECT_EQ(contents(file), before);
 }
 
 TEST_F(Reliability, AFailedCheckpointWriteKeepsThePreviousOneAndExits2) {
