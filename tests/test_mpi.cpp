@@ -2,13 +2,19 @@
 // the runs between the ranks and writes the same CSV as one process.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include "shell.hpp"
 
@@ -27,12 +33,12 @@ std::string read_text(const fs::path& file) {
   return text.str();
 }
 
-/// A tiny sweep: 6 modules, 40-step episodes, three alphas of one 600-step run each.
-std::string tiny_sweep(const fs::path& out) {
+/// A tiny sweep: 6 modules, 40-step episodes, by default three alphas of one 600-step run each.
+std::string tiny_sweep(const fs::path& out, const std::string& alphas = "-1,0,1", int steps = 600) {
   return std::string(FFR_BINARY) +
          " sweep-alpha --task r2t --modules 6 --set episode.t_max=40 --set learn.worlds=2 --set learn.env_threads=1"
-         " --set learn.hidden=16 --steps 600 --alphas -1,0,1 --seeds 1 --episodes 2 --no-planner --out " +
-         out.string();
+         " --set learn.hidden=16 --steps " + std::to_string(steps) + " --alphas " + alphas +
+         " --seeds 1 --episodes 2 --no-planner --out " + out.string();
 }
 
 /// Two ranks on this machine: shared memory and loopback only, as root in containers too.
@@ -89,6 +95,68 @@ TEST(Mpi, ARankThatFailsStopsTheJobWithItsMessage) {
     ++printed;
   }
   EXPECT_EQ(printed, 1u) << "every rank learns the failure; only the root prints it\n" << failed.output;
+  fs::remove_all(dir);
+}
+
+/// The pid of MPI rank `rank` among the processes whose command line mentions `marker`
+/// (-1 when there is none yet): Open MPI puts the rank into each rank's environment.
+pid_t rank_pid(int rank, const std::string& marker) {
+  const std::string wanted = "OMPI_COMM_WORLD_RANK=" + std::to_string(rank);
+  for (const fs::directory_entry& entry : fs::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.empty() || !std::all_of(name.begin(), name.end(), ::isdigit)) continue;
+    if (read_text(entry.path() / "cmdline").find(marker) == std::string::npos) continue;
+    std::string environment = read_text(entry.path() / "environ");
+    std::replace(environment.begin(), environment.end(), '\0', '\n');
+    if (("\n" + environment).find("\n" + wanted + "\n") != std::string::npos) return std::stoi(name);
+  }
+  return -1;
+}
+
+TEST(Mpi, ARankKilledMidSweepStopsTheJobAndARerunReusesWhatFinished) {
+  if (std::string(FFR_MPIEXEC).empty()) GTEST_SKIP() << "built without MPI";
+  const fs::path dir = fs::temp_directory_path() / ("ffr_mpi_kill_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const std::string alphas = "-1,-0.5,0,0.5,1";
+  const std::string sweep = tiny_sweep(dir / "sweep", alphas, 20000);
+  const Outcome serial = shell(tiny_sweep(dir / "serial", alphas, 20000));
+  ASSERT_EQ(serial.status, 0) << serial.output;
+
+  FILE* job = popen((mpirun(2) + sweep + " 2>&1").c_str(), "r");
+  ASSERT_NE(job, nullptr);
+  // Rank 1 is killed once the first run of the sweep is evaluated.
+  const auto finished_one = [&] {
+    std::error_code ec;
+    for (const fs::directory_entry& run : fs::directory_iterator(dir / "sweep" / "runs", ec)) {
+      if (fs::exists(run.path() / "evaluation.json")) return true;
+    }
+    return false;
+  };
+  pid_t victim = -1;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(240);
+  while ((victim < 0 || !finished_one()) && std::chrono::steady_clock::now() < deadline) {
+    if (victim < 0) victim = rank_pid(1, (dir / "sweep").string());
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_GT(victim, 0) << "rank 1 never appeared";
+  ::kill(victim, SIGKILL);
+  std::string output;
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, job) != nullptr) output += buffer;
+  const int status = pclose(job);
+  EXPECT_FALSE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << output;
+  // Open MPI's launcher names the rank that died and aborts the others.
+  EXPECT_THAT(output, HasSubstr("process rank 1")) << output;
+  EXPECT_THAT(output, HasSubstr("signal 9")) << output;
+  EXPECT_FALSE(fs::exists(dir / "sweep" / "sweep.csv")) << "no results from a job that lost a rank";
+
+  const Outcome rerun = shell(mpirun(2) + sweep);
+  ASSERT_EQ(rerun.status, 0) << rerun.output;
+  EXPECT_EQ(read_text(dir / "sweep" / "sweep.csv"), read_text(dir / "serial" / "sweep.csv"));
+  const nlohmann::json manifest = nlohmann::json::parse(read_text(dir / "sweep" / "manifest.json"));
+  int reused = 0;
+  for (const nlohmann::json& rank : manifest.at("ranks")) reused += rank["work"]["reused"].get<int>();
+  EXPECT_GE(reused, 1) << "the runs finished before the kill are reused\n" << manifest.dump(2);
   fs::remove_all(dir);
 }
 
