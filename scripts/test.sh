@@ -12,3 +12,7 @@ if [ "${FFR_SANITIZE:-0}" = 1 ]; then
 fi
 "$root/scripts/build.sh" "$build" "${extra[@]}"
 ctest --test-dir "$build" --output-on-failure -j "$(nproc)"
+# A short smoke of every fuzz target (docs/reliability.md has the long runs).
+if [ "${FFR_SANITIZE:-0}" != 1 ]; then
+  "$root/scripts/fuzz.sh" all "${FFR_FUZZ_SECONDS:-20}"
+fi

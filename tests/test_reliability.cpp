@@ -125,6 +125,16 @@ TEST_F(Reliability, IntegersThatDoNotFitAreRefusedNotWrapped) {
   EXPECT_THAT(largest.output, HasSubstr("seed 18446744073709551615"));
 }
 
+// Found by the settings fuzz target (tests/fuzz/corpus/settings/regression-invalid-utf8-override.txt):
+// the message about a bad value failed on the value's own bytes, an internal error with exit 1.
+TEST_F(Reliability, SettingsThatAreNotUtf8AreRefusedByName) {
+  // The shell's printf makes the byte 0xFD, which no UTF-8 text holds on its own.
+  expect_refusal(ffr_run("rollout --episodes 1 --set \"world.v_max=0.$(printf '\\375')\""),
+                 "setting 'world.v_max' must be a number");
+  expect_refusal(ffr_run("rollout --episodes 1 --set \"task.start=$(printf '\\375')\""),
+                 "setting 'task.start' must be a string of UTF-8 text");
+}
+
 TEST_F(Reliability, ABudgetBelowOneIterationSaysSoAndStaysWithin100Percent) {
   const Outcome o = ffr_run("train " + kSmallRun + " --steps 1000 --out " + file("tiny"));
   ASSERT_EQ(o.status, 0) << o.output;

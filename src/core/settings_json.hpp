@@ -16,6 +16,21 @@ namespace ffr {
 /// Throws Error "setting 'KEY' = VALUE is out of range: RULE" unless `condition` holds.
 void require_setting(bool condition, const std::string& key, const std::string& rule, double value);
 
+/// `value` as JSON text for a message; bytes that are not UTF-8 (a --set value may hold
+/// any) are shown as U+FFFD instead of making the message itself fail.
+inline std::string json_text(const nlohmann::json& value) {
+  return value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+/// Whether `text` is UTF-8: settings are written back as JSON, which holds nothing else.
+inline bool is_utf8(const std::string& text) {
+  try {
+    return !nlohmann::json(text).dump().empty();
+  } catch (const nlohmann::json::type_error&) {
+    return false;
+  }
+}
+
 /// Whether the JSON integer `value` is a value of T: nlohmann would narrow it silently.
 template <class T>
 bool integer_fits(const nlohmann::json& value) {
@@ -34,14 +49,14 @@ void read_setting(const nlohmann::json& value, const std::string& key, T& field)
   else if constexpr (std::is_integral_v<T>) {
     ok = value.is_number_integer(), expected = "an integer";
     if (ok && !integer_fits<T>(value)) {
-      throw Error("setting '" + key + "' = " + value.dump() + " does not fit its type (" +
+      throw Error("setting '" + key + "' = " + json_text(value) + " does not fit its type (" +
                   std::to_string(std::numeric_limits<T>::min()) + " to " + std::to_string(std::numeric_limits<T>::max()) +
                   ")");
     }
   }
   else if constexpr (std::is_floating_point_v<T>) ok = value.is_number(), expected = "a number";
-  else ok = value.is_string(), expected = "a string";
-  if (!ok) throw Error("setting '" + key + "' must be " + expected + ", got " + value.dump());
+  else ok = value.is_string() && is_utf8(value.get_ref<const std::string&>()), expected = "a string of UTF-8 text";
+  if (!ok) throw Error("setting '" + key + "' must be " + expected + ", got " + json_text(value));
   field = value.get<T>();
 }
 

@@ -111,7 +111,7 @@ void from_json(const nlohmann::json& j, PlanSettings& s) {
     s.planner.params.clear();
     for (const auto& [key, value] : params.items()) {
       if (!value.is_string()) {
-        throw Error("setting 'planner.params." + key + "' must be a string, got " + value.dump());
+        throw Error("setting 'planner.params." + key + "' must be a string, got " + json_text(value));
       }
       s.planner.params[key] = value.get<std::string>();
     }
