@@ -11,3 +11,8 @@ foreach(source ${bench_sources})
   endif()
   ffr_project_target(${name})
 endforeach()
+
+# The long invariant runs (docs/reliability.md): a plain program, not a Google Benchmark.
+add_executable(physics_invariants physics_invariants.cpp)
+target_link_libraries(physics_invariants PRIVATE ffr_env)
+ffr_project_target(physics_invariants)

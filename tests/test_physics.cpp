@@ -11,6 +11,7 @@
 
 #include "env/controller.hpp"
 #include "env/env.hpp"
+#include "env/invariants.hpp"
 #include "env/rng.hpp"
 #include "env/shapes.hpp"
 #include "env/task.hpp"
@@ -18,20 +19,6 @@
 
 namespace ffr {
 namespace {
-
-// Tolerance on interpenetration of two modules (centre distance >= 2r - kOverlapTol).
-// Box2D resolves contacts softly (linear slop 0.005, Baumgarte 0.2, 3 position iterations),
-// so crowds pushed by several motors at once compress their contacts a little. Measured:
-// over the 10^5 random steps below (uniform and "sticky" link actions, N = 12 and 20) the
-// deepest overlap is 0.048; over 10^6 steps with other seeds it was 0.051, the per-step
-// worst overlap falling about tenfold per extra 0.01 (0.03-0.04: 1115 steps, 0.04-0.05:
-// 138, 0.05-0.06: 1). 0.07 is therefore safe against a change of trajectories (another
-// compiler or the sanitizer build) while still catching real failures: before the
-// broad-phase fix in World::release, modules that had just let go of each other passed
-// through one another by up to 0.25.
-constexpr double kOverlapTol = 0.07;
-// Speeds are clamped in single precision after every substep.
-constexpr double kSpeedEps = 1e-5;
 
 Configuration config(std::vector<Vec2> positions, std::vector<int> parents) {
   Configuration c;
@@ -49,137 +36,29 @@ EnvSettings long_run_settings() {
   return s;
 }
 
-/// Worst values seen while checking the invariants.
-struct Worst {
-  double min_distance = 1e9;    ///< over all pairs
-  double max_latch = 0;         ///< centre distance of latched pairs
-  double max_speed = 0;
-  long steps = 0;
-  long latched_steps = 0;       ///< module-steps spent latched
-};
+using Links = RandomLinkDriver::Links;
 
-/// Checks every invariant of SPEC §1 on the state after a step; returns false (after
-/// reporting) on the first violation so that a broken run does not flood the log.
-bool check_invariants(const Env& env, Worst& worst, const std::string& where) {
-  const int n = env.size();
-  const auto& w = env.settings().world;
-  const auto p = env.positions();
-  const auto v = env.velocities();
-  const auto parents = env.parents();
-  for (int i = 0; i < n; ++i) {
-    if (!p[i].allFinite() || !v[i].allFinite()) {
-      ADD_FAILURE() << where << ": module " << i << " has a non-finite state";
-      return false;
-    }
-    const double speed = v[i].norm();
-    worst.max_speed = std::max(worst.max_speed, speed);
-    if (speed > w.v_max + kSpeedEps) {
-      ADD_FAILURE() << where << ": module " << i << " moves at " << speed;
-      return false;
-    }
-    const int parent = parents[i];
-    if (parent < kNoParent || parent >= n || parent == i) {
-      ADD_FAILURE() << where << ": module " << i << " has parent " << parent;
-      return false;
-    }
-    if (parent >= 0) {
-      ++worst.latched_steps;
-      // One connector each: a latched pair is one edge, never latched both ways.
-      if (parents[parent] == i) {
-        ADD_FAILURE() << where << ": modules " << i << " and " << parent << " are each other's parent";
-        return false;
-      }
-      const double d = (p[i] - p[parent]).norm();
-      worst.max_latch = std::max(worst.max_latch, d);
-      if (d > 2 * w.radius + w.c_tol) {
-        ADD_FAILURE() << where << ": latched pair " << i << "-" << parent << " is " << d << " apart";
-        return false;
-      }
-    }
-    for (int j = i + 1; j < n; ++j) {
-      const double d = (p[i] - p[j]).norm();
-      worst.min_distance = std::min(worst.min_distance, d);
-      if (d < 2 * w.radius - kOverlapTol) {
-        ADD_FAILURE() << where << ": modules " << i << " and " << j << " overlap, centre distance " << d;
-        return false;
-      }
-    }
-  }
-  // The link graph is exactly the parent pointers (each row of delta has at most one 1).
-  if (!(env.links() == LinkGraph::from_parents(parents))) {
-    ADD_FAILURE() << where << ": link graph does not match the parents";
-    return false;
-  }
-  ++worst.steps;
-  return true;
-}
-
-/// Link actions: uniform on [-1, 1] (latch, hold and release about equally often, so the
-/// topology churns), or "sticky" (latch 10 %, release 2 %), which grows large latched
-/// structures that modules drag around and squeeze.
-enum class LinkMode { uniform, sticky };
-
-/// Random actions from the controller's own stream, so that a run depends only on its seed.
-class RandomLinkController final : public Controller {
- public:
-  RandomLinkController(LinkMode mode, std::uint64_t seed) : mode_(mode), rng_(mix_seed(seed)) {}
-  void act(const Env& env, std::span<float> actions) override {
-    for (int i = 0; i < env.size(); ++i) {
-      actions[3 * i] = static_cast<float>(uniform(rng_, -1.0, 1.0));
-      actions[3 * i + 1] = static_cast<float>(uniform(rng_, -1.0, 1.0));
-      if (mode_ == LinkMode::uniform) {
-        actions[3 * i + 2] = static_cast<float>(uniform(rng_, -1.0, 1.0));
-      } else {
-        const double u = uniform(rng_, 0.0, 1.0);
-        actions[3 * i + 2] = u < 0.10 ? 1.0f : u < 0.12 ? -1.0f : 0.0f;
-      }
-    }
-  }
-
- private:
-  LinkMode mode_;
-  Rng rng_;
-};
-
-/// Plays `steps` control steps of `controller`, episode e reset with episode_seed(seed, 0, e),
-/// checking the invariants at every reset and after every step; stops at the first violation.
-void play_checked(Env& env, Controller& controller, long steps, std::uint64_t seed, Worst& worst,
+/// play_checked as a test: a violation is a failure that names the step.
+void expect_invariants(Env& env, Controller& controller, long steps, std::uint64_t seed, InvariantRecord& record,
                   const std::string& name) {
-  std::vector<float> actions(static_cast<std::size_t>(env.size()) * Env::kActionSize);
-  std::uint64_t episode = 0;
-  const auto begin = [&] {
-    const std::uint64_t s = episode_seed(seed, 0, episode);
-    env.reset(s);
-    controller.begin_episode(env, s);
-  };
-  begin();
-  if (!check_invariants(env, worst, name + " at reset")) return;
-  for (long t = 0; t < steps; ++t) {
-    controller.act(env, actions);
-    env.step(actions);
-    if (!check_invariants(env, worst, name + " step " + std::to_string(t))) return;
-    if (env.done()) {
-      ++episode;
-      begin();
-    }
-  }
+  EXPECT_TRUE(ffr::play_checked(env, controller, steps, seed, record, name)) << record.violation;
 }
 
-void run_random(const std::string& start_shape, int n, long steps, LinkMode mode, std::uint64_t seed,
-                Worst& worst) {
+void run_random(const std::string& start_shape, int n, long steps, Links mode, std::uint64_t seed,
+                InvariantRecord& worst) {
   const std::string target_shape = start_shape == "triangle" ? "rectangle" : "triangle";
   auto task = std::make_shared<Task>(make_task(start_shape + "->" + target_shape, make_builtin_shape(start_shape, n),
                                                make_builtin_shape(target_shape, n), true));
   Env env(task, long_run_settings());
-  RandomLinkController controller(mode, seed);
-  play_checked(env, controller, steps, seed, worst, start_shape + " N=" + std::to_string(n));
+  RandomLinkDriver controller(mode, seed);
+  expect_invariants(env, controller, steps, seed, worst, start_shape + " N=" + std::to_string(n));
 }
 
-void report(const char* what, const Worst& w) {
+void report(const char* what, const InvariantRecord& w) {
   std::printf("[ physics  ] %s: %ld steps, min centre distance %.4f, max latched distance %.4f, "
               "max speed %.7f, latched fraction %.2f\n",
-              what, w.steps, w.min_distance, w.max_latch, w.max_speed,
-              w.steps == 0 ? 0.0 : static_cast<double>(w.latched_steps) / static_cast<double>(w.steps));
+              what, w.states, w.min_distance, w.max_latch, w.max_speed,
+              w.states == 0 ? 0.0 : static_cast<double>(w.latched) / static_cast<double>(w.states));
 }
 
 // 4 x 2 x 11000 + 2 x 6000 = 100 000 control steps in all.
@@ -187,23 +66,24 @@ constexpr long kStepsPerRun = 11000;
 
 TEST(PhysicsInvariants, RandomActionsOnEveryBuiltinShapeN12) {
   for (const char* shape : {"rectangle", "triangle", "arrow", "phi"}) {
-    for (LinkMode mode : {LinkMode::uniform, LinkMode::sticky}) {
-      Worst worst;
-      run_random(shape, 12, kStepsPerRun, mode, mode == LinkMode::uniform ? 1 : 2, worst);
-      report((std::string(shape) + (mode == LinkMode::uniform ? " uniform" : " sticky")).c_str(), worst);
-      EXPECT_EQ(worst.steps, kStepsPerRun + 1) << shape;
+    for (Links mode : {Links::uniform, Links::sticky}) {
+      InvariantRecord worst;
+      run_random(shape, 12, kStepsPerRun, mode, mode == Links::uniform ? 1 : 2, worst);
+      report((std::string(shape) + (mode == Links::uniform ? " uniform" : " sticky")).c_str(), worst);
+      EXPECT_EQ(worst.states, kStepsPerRun + 1) << shape;
       // The runs exercised latching: modules spent a good share of the time latched.
-      EXPECT_GT(worst.latched_steps, worst.steps) << shape;
+      EXPECT_GT(worst.latched, worst.states) << shape;
+      EXPECT_GT(worst.episodes, 0) << shape;
     }
   }
 }
 
 TEST(PhysicsInvariants, RandomActionsN20) {
-  for (LinkMode mode : {LinkMode::uniform, LinkMode::sticky}) {
-    Worst worst;
+  for (Links mode : {Links::uniform, Links::sticky}) {
+    InvariantRecord worst;
     run_random("phi", 20, 6000, mode, 3, worst);
-    report(mode == LinkMode::uniform ? "phi N=20 uniform" : "phi N=20 sticky", worst);
-    EXPECT_EQ(worst.steps, 6001);
+    report(mode == Links::uniform ? "phi N=20 uniform" : "phi N=20 sticky", worst);
+    EXPECT_EQ(worst.states, 6001);
   }
 }
 
@@ -214,9 +94,9 @@ TEST(PhysicsInvariants, RandomControllerKeepsInvariants) {
   auto task = std::make_shared<Task>(make_task(settings.task, settings.world.radius));
   Env env(task, settings);
   RandomController controller;
-  Worst worst;
-  play_checked(env, controller, 1000, 17, worst, "r2phi random");
-  EXPECT_EQ(worst.steps, 1001);
+  InvariantRecord worst;
+  expect_invariants(env, controller, 1000, 17, worst, "r2phi random");
+  EXPECT_EQ(worst.states, 1001);
 }
 
 TEST(PhysicsInvariants, ModulesThatLetGoStillCollide) {
