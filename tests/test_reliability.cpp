@@ -167,6 +167,15 @@ std::string seeded_metrics(const fs::path& run) {
   return kept;
 }
 
+TEST_F(Reliability, TrainingIsTheSameOnOneAndTwoEnvironmentThreads) {
+  // kSmallRun's learn.env_threads=1 is overridden by the later --set.
+  const std::string run = "train " + kSmallRun + " --set learn.worlds=3 --steps 12000 --set learn.env_threads=";
+  ASSERT_EQ(ffr_run(run + "1 --out " + file("one")).status, 0);
+  ASSERT_EQ(ffr_run(run + "2 --out " + file("two")).status, 0);
+  EXPECT_EQ(seeded_metrics(folder_ / "one"), seeded_metrics(folder_ / "two"));
+  EXPECT_GT(seeded_metrics(folder_ / "one").size(), 0u);
+}
+
 /// Starts `ffr ARGS` and kills it with SIGKILL as soon as `ready()` holds. Returns false
 /// when the command ended before (or `ready` did not hold within two minutes).
 bool kill_when(const std::string& args, const std::function<bool()>& ready) {
