@@ -8,7 +8,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <set>
 #include <string>
 
@@ -38,16 +37,28 @@ struct Includes {
   std::set<std::string> project, system;
 };
 
+/// What follows `#include` on `line` (spaces allowed around the `#`), or "" for any other line.
+std::string included(const std::string& line) {
+  std::size_t at = line.find_first_not_of(" \t");
+  if (at == std::string::npos || line[at] != '#') return "";
+  at = line.find_first_not_of(" \t", at + 1);
+  if (at == std::string::npos || line.compare(at, 7, "include") != 0) return "";
+  at = line.find_first_not_of(" \t", at + 7);
+  return at == std::string::npos ? "" : line.substr(at);
+}
+
 Includes includes_of(const fs::path& file) {
-  static const std::regex quoted(R"(^\s*#\s*include\s*"([^"/]+)/)");
-  static const std::regex angled(R"(^\s*#\s*include\s*<([^>]+)>)");
   Includes found;
   std::ifstream in(file);
-  std::string line;
-  std::smatch m;
-  while (std::getline(in, line)) {
-    if (std::regex_search(line, m, quoted)) found.project.insert(m[1]);
-    if (std::regex_search(line, m, angled)) found.system.insert(m[1]);
+  for (std::string line; std::getline(in, line);) {
+    const std::string what = included(line);
+    if (what.size() < 2) continue;
+    const std::size_t end = what.find(what[0] == '"' ? '"' : '>', 1);
+    if (end == std::string::npos) continue;
+    const std::string path = what.substr(1, end - 1);
+    // A quoted include names its layer by its first folder; one without a folder is local.
+    if (what[0] == '"' && path.find('/') != std::string::npos) found.project.insert(path.substr(0, path.find('/')));
+    if (what[0] == '<') found.system.insert(path);
   }
   return found;
 }
