@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # libFuzzer on one of ffr's input readers, or on all of them (docs/reliability.md):
 #
-#   scripts/fuzz.sh TARGET SECONDS     TARGET: shape, settings, episode, dataset or all
+#   scripts/fuzz.sh TARGET SECONDS     TARGET: shape, settings, episode, dataset, a comma list or all
 #
 # Builds build-fuzz/ with clang, ASan and UBSan (only what the targets need), then runs each
 # target for SECONDS on its seed corpus, tests/fuzz/corpus/TARGET. Inputs the fuzzer finds
@@ -17,11 +17,14 @@ if [[ $# -ne 2 || ! $2 =~ ^[0-9]+$ ]]; then
 fi
 if [[ $1 == all ]]; then
   targets=("${all[@]}")
-elif [[ " ${all[*]} " == *" $1 "* ]]; then
-  targets=("$1")
 else
-  echo "error: unknown fuzz target '$1' (known: ${all[*]} or all)" >&2
-  exit 2
+  IFS=, read -r -a targets <<<"$1"
+  for target in "${targets[@]}"; do
+    if [[ " ${all[*]} " != *" $target "* ]]; then
+      echo "error: unknown fuzz target '$target' (known: ${all[*]} or all)" >&2
+      exit 2
+    fi
+  done
 fi
 seconds=$2
 build="$root/build-fuzz"
