@@ -17,7 +17,7 @@ struct InvariantTolerances {
   /// (linear slop 0.005, Baumgarte 0.2, 3 position iterations), so crowds pushed by several
   /// motors at once compress their contacts a little. Measured over 10^6 random steps at
   /// N = 12 and 20: deepest overlap 0.051, the per-step worst falling about tenfold per
-  /// extra 0.01. 0.07 survives a change of trajectories (another compiler, the sanitizer
+  /// extra 0.01; over the 8 x 10^6 steps at N = 12 and 64 of docs/reliability.md: 0.054. 0.07 survives a change of trajectories (another compiler, the sanitizer
   /// build) and still catches real failures: before the broad-phase fix in World::release,
   /// modules that had just let go of each other passed through one another by up to 0.25.
   double overlap = 0.07;
