@@ -172,7 +172,8 @@ TEST_F(DatasetFile, GreedyRoundTripEqualsReplay) {
   GreedyController greedy;
   DatasetOptions o = options_with(3, 11, "greedy");
   o.attributes = {
-      {"command", "ffr dataset --planner greedy"}, {"time_limit", 1.5}, {"retries", 3}, {"methods", {"a", "b"}}};
+      {"command", "ffr dataset --planner greedy"}, {"note", ""}, {"unicode", "α ≥ 0"},
+      {"time_limit", 1.5}, {"retries", 3}, {"methods", {"a", "b"}}};
   const DatasetStats stats = record_dataset(file("demos.h5"), {task}, s, greedy, o, false);
   EXPECT_EQ(stats.requested, 3);
   EXPECT_EQ(stats.kept + stats.dropped_conflict, 3);
@@ -192,6 +193,8 @@ TEST_F(DatasetFile, GreedyRoundTripEqualsReplay) {
   EXPECT_EQ(nlohmann::json(stored), nlohmann::json(s));
   EXPECT_TRUE(m.versions.contains("ffr"));
   EXPECT_EQ(m.attributes.at("command"), "ffr dataset --planner greedy");
+  EXPECT_EQ(m.attributes.at("note"), "");
+  EXPECT_EQ(m.attributes.at("unicode"), "α ≥ 0");
   EXPECT_DOUBLE_EQ(m.attributes.at("time_limit").get<double>(), 1.5);
   EXPECT_EQ(m.attributes.at("retries"), 3);
   EXPECT_EQ(nlohmann::json::parse(m.attributes.at("methods").get<std::string>()), nlohmann::json({"a", "b"}));
@@ -327,6 +330,17 @@ TEST_F(DatasetFile, ForeignHdf5FileIsNamed) {
   bytes.replace(at, 3, "xyz");
   write_bytes(path, bytes);
   expect_read_error(path, "not an ffr demonstration dataset");
+}
+
+TEST_F(DatasetFile, FilesThatCrashLibhdf5AreRefused) {
+  // Found by fuzzing: libhdf5 1.10 follows corrupt addresses in these files. The first
+  // crashes it in every build; whether the second crashes or fails cleanly depends on
+  // what the corrupt address points at. Either way the reader must refuse the file.
+  const std::string corpus = std::string(FFR_SOURCE_DIR) + "/tests/fuzz/corpus/dataset/";
+  ASSERT_TRUE(fs::exists(corpus + "regression-hdf5-segv-H5HG_read.h5"));
+  expect_read_error(corpus + "regression-hdf5-segv-H5HG_read.h5", "it crashed the process that read it");
+  ASSERT_TRUE(fs::exists(corpus + "regression-hdf5-segv-H5A__close.h5"));
+  expect_read_error(corpus + "regression-hdf5-segv-H5A__close.h5", "cannot read dataset");
 }
 
 TEST_F(DatasetFile, UnwritablePathIsNamed) {

@@ -5,12 +5,14 @@
 #include <algorithm>
 #include <array>
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 
 #include "analysis/hdf5_file.hpp"
 #include "core/error.hpp"
+#include "core/isolated_run.hpp"
 #include "env/env.hpp"
 #include "env/observation.hpp"
 #include "core/progress.hpp"
@@ -26,6 +28,8 @@ using hdf5::Id;
 
 constexpr char kFormat[] = "ffr-demonstrations";
 constexpr int kFormatVersion = 1;
+// Reading a dataset takes seconds even for large ones; a child still busy after this has hung.
+constexpr std::chrono::seconds kReadTimeLimit{600};
 
 /// Plays one episode, keeping every step's observation, the emitted actions and the
 /// outcome. The observation is taken after begin_episode, which may set coordination.
@@ -306,7 +310,9 @@ DatasetStats record_dataset(const std::string& path, const std::vector<std::shar
   return stats;
 }
 
-Dataset read_dataset(const std::string& path) {
+namespace {
+
+Dataset read_in_process(const std::string& path) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw Error("cannot read dataset '" + path + "': no such file");
   const hdf5::QuietErrors quiet;
@@ -342,6 +348,15 @@ Dataset read_dataset(const std::string& path) {
   } catch (const Failure& failure) {
     throw Error("cannot read dataset '" + path + "': " + failure.what());
   }
+}
+
+}  // namespace
+
+Dataset read_dataset(const std::string& path) {
+  // libhdf5 crashes on some malformed files (fuzzing found two places, docs/reliability.md),
+  // so a first read in a child process turns a crash into an Error; it costs one more read.
+  run_isolated([&] { read_in_process(path); }, "cannot read dataset '" + path + "'", kReadTimeLimit);
+  return read_in_process(path);
 }
 
 }  // namespace ffr

@@ -74,7 +74,8 @@ DatasetStats record_dataset(const std::string& path, const std::vector<std::shar
                             bool show_progress);
 
 /// Reads a whole dataset. Throws Error naming the file when it is missing, is not HDF5,
-/// is not an ffr dataset, or is damaged or inconsistent.
+/// is not an ffr dataset, or is damaged or inconsistent, also when libhdf5 itself crashes
+/// on it (the file is first read in a child process; see run_isolated).
 Dataset read_dataset(const std::string& path);
 
 }  // namespace ffr

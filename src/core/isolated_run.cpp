@@ -1,0 +1,105 @@
+#include "core/isolated_run.hpp"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <csignal>
+#include <cstdint>
+#include <cstring>
+#include <exception>
+
+#include "core/error.hpp"
+
+namespace ffr {
+namespace {
+
+// The child's exit codes. Anything else (a sanitizer's report ends in exit code 1) is a crash.
+constexpr int kReturned = 0;
+constexpr int kThrewError = 2;
+constexpr int kThrewOther = 3;
+
+[[noreturn]] void child_main(const std::function<void()>& job, int report) {
+  const int null = ::open("/dev/null", O_WRONLY);
+  if (null >= 0) ::dup2(null, STDERR_FILENO);
+  int code = kReturned;
+  std::string message;
+  try {
+    job();
+  } catch (const Error& e) {
+    code = kThrewError;
+    message = e.what();
+  } catch (const std::exception& e) {
+    code = kThrewOther;
+    message = e.what();
+  } catch (...) {
+    code = kThrewOther;
+    message = "an unknown exception";
+  }
+  for (std::size_t sent = 0; sent < message.size();) {
+    const ssize_t n = ::write(report, message.data() + sent, message.size() - sent);
+    if (n <= 0) break;
+    sent += static_cast<std::size_t>(n);
+  }
+  // _exit: the parent's atexit handlers, destructors and buffered output are not ours to run.
+  ::_exit(code);
+}
+
+/// Reads `fd` until its writer closes it (the child exits) or `deadline` passes; false then.
+bool read_until_closed(int fd, std::chrono::steady_clock::time_point deadline, std::string& text) {
+  char buffer[4096];
+  for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0) return false;
+    pollfd ready{fd, POLLIN, 0};
+    const int polled = ::poll(&ready, 1, static_cast<int>(std::min<std::int64_t>(left.count(), 60000)));
+    if (polled < 0 && errno != EINTR) return true;
+    if (polled <= 0) continue;
+    const ssize_t n = ::read(fd, buffer, sizeof buffer);
+    if (n > 0) {
+      text.append(buffer, static_cast<std::size_t>(n));
+    } else if (n == 0 || errno != EINTR) {
+      return true;
+    }
+  }
+}
+
+}  // namespace
+
+void run_isolated(const std::function<void()>& job, const std::string& what, std::chrono::seconds limit) {
+  int report[2];
+  if (::pipe2(report, O_CLOEXEC) != 0) throw Error(what + ": cannot create a pipe: " + std::strerror(errno));
+  const pid_t child = ::fork();
+  if (child < 0) {
+    const int error = errno;
+    ::close(report[0]);
+    ::close(report[1]);
+    throw Error(what + ": cannot start a child process: " + std::strerror(error));
+  }
+  if (child == 0) {
+    ::close(report[0]);
+    child_main(job, report[1]);
+  }
+  ::close(report[1]);
+  std::string message;
+  const bool finished = read_until_closed(report[0], std::chrono::steady_clock::now() + limit, message);
+  ::close(report[0]);
+  if (!finished) ::kill(child, SIGKILL);
+  int status = 0;
+  while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (!finished) {
+    throw Error(what + ": the process that read it did not finish within " + std::to_string(limit.count()) + " s");
+  }
+  if (WIFEXITED(status) && WEXITSTATUS(status) == kReturned) return;
+  if (WIFEXITED(status) && WEXITSTATUS(status) == kThrewError) throw Error(message);
+  if (WIFEXITED(status) && WEXITSTATUS(status) == kThrewOther) throw Error(what + ": " + message);
+  const std::string how = WIFSIGNALED(status) ? std::string(strsignal(WTERMSIG(status)))
+                                              : "exit status " + std::to_string(WEXITSTATUS(status));
+  throw Error(what + ": it crashed the process that read it (" + how + ")");
+}
+
+}  // namespace ffr

@@ -1,0 +1,20 @@
+#pragma once
+#include <chrono>
+#include <functional>
+#include <string>
+
+namespace ffr {
+
+/// Runs `job` in a forked child process and waits for it, so that a crash inside a
+/// third-party reader on a malformed file (libhdf5 and libtorch follow corrupt offsets
+/// unchecked) becomes an Error here instead of killing the process. The child's results
+/// stay in the child: use this to check that a read succeeds, then read again in-process.
+///
+/// Returns when `job` returned. Throws the child's Error with its message when `job`
+/// threw one; Error("<what>: <message>") when it threw anything else; Error("<what>: it
+/// crashed the process that read it (<signal>)") when the child died; and, after killing
+/// it, Error("<what>: ... did not finish within <limit> s") when it ran past `limit`.
+/// The child's stderr is discarded: it would only repeat the crash report.
+void run_isolated(const std::function<void()>& job, const std::string& what, std::chrono::seconds limit);
+
+}  // namespace ffr

@@ -1,0 +1,65 @@
+// run_isolated: a job's crash in a child process comes back as an Error naming it.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include "core/error.hpp"
+#include "core/isolated_run.hpp"
+
+namespace ffr {
+namespace {
+
+using ::testing::HasSubstr;
+
+constexpr std::chrono::seconds kLimit{60};
+
+std::string error_of(const std::function<void()>& job, std::chrono::seconds limit = kLimit) {
+  try {
+    run_isolated(job, "cannot read 'x'", limit);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(IsolatedRun, AJobThatReturnsReturns) {
+  int calls = 0;
+  EXPECT_NO_THROW(run_isolated([&] { ++calls; }, "cannot read 'x'", kLimit));
+  EXPECT_EQ(calls, 0);  // the job ran in the child, whose memory is its own
+}
+
+TEST(IsolatedRun, AnErrorComesBackWithItsOwnMessage) {
+  EXPECT_EQ(error_of([] { throw Error("'x' is not a dataset"); }), "'x' is not a dataset");
+}
+
+TEST(IsolatedRun, AnotherExceptionComesBackUnderWhat) {
+  EXPECT_EQ(error_of([] { throw std::length_error("vector too long"); }), "cannot read 'x': vector too long");
+}
+
+TEST(IsolatedRun, ACrashComesBackAsAnError) {
+  const std::string crash = error_of([] { std::raise(SIGSEGV); });
+  EXPECT_THAT(crash, HasSubstr("cannot read 'x': it crashed the process that read it ("));
+  EXPECT_THAT(error_of([] { std::abort(); }), HasSubstr("it crashed the process that read it (Aborted)"));
+  EXPECT_THAT(error_of([] { std::_Exit(7); }), HasSubstr("(exit status 7)"));
+}
+
+TEST(IsolatedRun, TheParentGoesOnAfterACrash) {
+  EXPECT_THROW(run_isolated([] { std::raise(SIGKILL); }, "x", kLimit), Error);
+  EXPECT_NO_THROW(run_isolated([] {}, "x", kLimit));
+}
+
+TEST(IsolatedRun, AHungJobIsKilledAtTheLimit) {
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_EQ(error_of([] { std::this_thread::sleep_for(std::chrono::hours(1)); }, std::chrono::seconds(1)),
+            "cannot read 'x': the process that read it did not finish within 1 s");
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(30));
+}
+
+}  // namespace
+}  // namespace ffr
