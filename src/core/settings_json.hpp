@@ -41,6 +41,28 @@ bool integer_fits(const nlohmann::json& value) {
   else return x >= static_cast<std::int64_t>(std::numeric_limits<T>::min()) && x <= static_cast<std::int64_t>(max);
 }
 
+/// Whether `value.get<T>()` gives `value` itself. nlohmann converts any number to any
+/// arithmetic type: 2.5 would become the int 2, and 1e30 an integer by undefined behaviour.
+/// Integers (and lists of them, at any depth) must be JSON integers in T's range; other
+/// types are left to nlohmann's own type checks.
+template <class T>
+bool converts_exactly(const nlohmann::json& value) {
+  if constexpr (std::is_same_v<T, bool>) {
+    return value.is_boolean();
+  } else if constexpr (std::is_integral_v<T>) {
+    return value.is_number_integer() && integer_fits<T>(value);
+  } else if constexpr (requires { typename T::value_type; } && !std::is_same_v<T, std::string> &&
+                       !std::is_same_v<T, nlohmann::json>) {
+    if (!value.is_array()) return false;
+    for (const nlohmann::json& item : value) {
+      if (!converts_exactly<typename T::value_type>(item)) return false;
+    }
+    return true;
+  } else {
+    return true;
+  }
+}
+
 template <class T>
 void read_setting(const nlohmann::json& value, const std::string& key, T& field) {
   bool ok;

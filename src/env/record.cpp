@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
+#include "core/settings_json.hpp"
 
 namespace ffr {
 namespace {
@@ -21,6 +22,7 @@ nlohmann::json mask_to_json(ModuleMask mask) {
 template <class T>
 T get(const nlohmann::json& j, const char* key, const std::string& where) {
   if (!j.is_object() || !j.contains(key)) throw Error(where + ": missing '" + key + "'");
+  if (!converts_exactly<T>(j.at(key))) throw Error(where + ": '" + key + "' has the wrong type or does not fit it");
   try {
     return j.at(key).get<T>();
   } catch (const nlohmann::json::exception&) {
