@@ -1,16 +1,17 @@
 #!/usr/bin/env bash
 # libFuzzer on one of ffr's input readers, or on all of them (docs/reliability.md):
 #
-#   scripts/fuzz.sh TARGET SECONDS     TARGET: shape, settings, episode, dataset, a comma list or all
+#   scripts/fuzz.sh TARGET SECONDS     TARGET: shape, settings, episode, checkpoint, dataset, a comma list or all
 #
 # Builds build-fuzz/ with clang, ASan and UBSan (only what the targets need), then runs each
 # target for SECONDS on its seed corpus, tests/fuzz/corpus/TARGET. Inputs the fuzzer finds
 # go to build-fuzz/corpus/TARGET, not into the repository. A crash is saved in
 # build-fuzz/findings/TARGET/ and fails the script; once fixed, add it to the seed corpus
-# as a regression input. FUZZ_SEED (default 1) fixes libFuzzer's random choices.
+# as a regression input. FUZZ_SEED (default 1) fixes libFuzzer's random choices;
+# FUZZ_RUNS stops each target after that many executions (SECONDS 0: no time limit).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-all=(shape settings episode dataset)
+all=(shape settings episode checkpoint dataset)
 if [[ $# -ne 2 || ! $2 =~ ^[0-9]+$ ]]; then
   echo "usage: scripts/fuzz.sh TARGET SECONDS   (TARGET: ${all[*]} or all)" >&2
   exit 2
@@ -42,7 +43,7 @@ for target in "${targets[@]}"; do
   echo "fuzz: $target for $seconds s"
   # libtorch and fontconfig keep process-wide allocations until exit; nothing of ours.
   LSAN_OPTIONS="suppressions=$root/tests/lsan.supp" \
-    "$build/tests/fuzz/fuzz_$target" -max_total_time="$seconds" -seed="${FUZZ_SEED:-1}" -timeout=10 -rss_limit_mb=4096 \
+    "$build/tests/fuzz/fuzz_$target" -max_total_time="$seconds" -runs="${FUZZ_RUNS:--1}" -seed="${FUZZ_SEED:-1}" -timeout=10 -rss_limit_mb=4096 \
     -print_final_stats=1 -artifact_prefix="$build/findings/$target/" \
     "$build/corpus/$target" "$root/tests/fuzz/corpus/$target" 2>"$build/findings/$target.log" ||
     { tail -40 "$build/findings/$target.log" >&2; echo "fuzz: $target FOUND A CRASH (see $build/findings/$target/)" >&2; exit 1; }

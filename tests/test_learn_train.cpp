@@ -104,9 +104,57 @@ TEST(Training, TruncatedOrForeignCheckpointGivesAClearError) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr("checkpoint.pt"));
     EXPECT_THAT(e.what(), ::testing::HasSubstr("not a readable ffr checkpoint"));
   }
+  // Found by fuzzing: libtorch's unpickler crashed on this archive (in the sanitizer build).
+  const std::string crashed =
+      std::string(FFR_SOURCE_DIR) + "/tests/fuzz/corpus/checkpoint/regression-torch-segv-parseClassConstant.pt";
+  ASSERT_TRUE(fs::exists(crashed));
+  try {
+    PolicyController p(crashed, true, 0);
+    FAIL() << "the fuzzed checkpoint loaded";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("'" + crashed + "' is not a readable ffr checkpoint"));
+  }
   std::ofstream(dir / "other.pt") << "not a zip archive at all";
   EXPECT_THROW(PolicyController((dir / "other.pt").string(), true, 0), Error);
   EXPECT_THROW(Trainer::resume((dir / "missing").string()), Error);
+  fs::remove_all(dir);
+}
+
+TEST(Training, CheckpointWithMalformedMetadataIsNamed) {
+  // The networks are sized from the metadata, so a corrupt size must be refused before.
+  const fs::path dir = scratch("meta");
+  fs::create_directories(dir);
+  const RunSettings s = tiny("ippo1");
+  Trainer t(s, 3, dir.string());
+  const std::string file = (dir / "checkpoint.pt").string();
+  const CheckpointInfo good{3, 0, 0, 0.0, observation_size(s.env.observation), 6, run_settings_to_json(s), "", {}};
+  write_checkpoint(file, good, t.learner());
+  EXPECT_NO_THROW(PolicyController(file, true, 0));
+  const auto refused = [&](const CheckpointInfo& info, const std::string& fragment) {
+    write_checkpoint(file, info, t.learner());
+    try {
+      PolicyController p(file, true, 0);
+      ADD_FAILURE() << "loaded with " << fragment;
+    } catch (const Error& e) {
+      EXPECT_THAT(e.what(), ::testing::HasSubstr("'" + file + "' is an ffr checkpoint with malformed metadata: "));
+      EXPECT_THAT(e.what(), ::testing::HasSubstr(fragment));
+    }
+  };
+  CheckpointInfo bad = good;
+  bad.modules = 0;
+  refused(bad, "module count 0 outside [1, 64]");
+  bad = good;
+  bad.observation_size = 1 << 30;
+  refused(bad, "observation size 1073741824 where its settings give");
+  bad = good;
+  bad.settings["learn"]["layers"] = 99;
+  refused(bad, "its settings: ");
+  bad = good;
+  bad.settings = "not settings";
+  refused(bad, "its settings: ");
+  bad = good;
+  bad.iteration = -1;
+  refused(bad, "negative progress counts");
   fs::remove_all(dir);
 }
 

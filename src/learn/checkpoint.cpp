@@ -1,15 +1,49 @@
 #include "learn/checkpoint.hpp"
 
+#include <chrono>
 #include <filesystem>
 #include <sstream>
 
 #include "core/error.hpp"
 #include "core/file_io.hpp"
+#include "core/isolated_run.hpp"
+#include "core/settings_json.hpp"
+#include "core/types.hpp"
+#include "env/observation.hpp"
+#include "learn/learn_settings.hpp"
 
 namespace ffr {
 namespace {
 
 constexpr const char* kFormat = "ffr-checkpoint-1";
+// Opening a checkpoint takes milliseconds; a child still busy after this has hung.
+constexpr std::chrono::seconds kOpenTimeLimit{120};
+
+/// Opens the archive and returns its metadata; throws Error unless it is an ffr checkpoint.
+nlohmann::json open_archive(const std::string& path, torch::serialize::InputArchive& archive) {
+  try {
+    archive.load_from(path);
+    c10::IValue value;
+    if (!archive.try_read("meta", value) || !value.isString()) throw Error("");
+    nlohmann::json meta = nlohmann::json::parse(value.toStringRef());
+    if (!meta.is_object() || meta.value("format", "") != kFormat) throw Error("");
+    return meta;
+  } catch (const std::exception&) {
+    throw Error("'" + path + "' is not a readable ffr checkpoint (truncated, corrupt or another format)");
+  }
+}
+
+/// meta[key] as a T, exactly (no narrowing); throws Error(malformed + ...) otherwise.
+template <class T>
+T field(const nlohmann::json& meta, const char* key, const std::string& malformed) {
+  const std::string problem = malformed + "'" + key + "' is missing, has the wrong type or does not fit it";
+  if (!meta.contains(key) || !converts_exactly<T>(meta[key])) throw Error(problem);
+  try {
+    return meta[key].get<T>();
+  } catch (const nlohmann::json::exception&) {
+    throw Error(problem);
+  }
+}
 
 }  // namespace
 
@@ -40,29 +74,51 @@ void write_checkpoint(const std::string& path, const CheckpointInfo& info, const
 
 CheckpointInfo read_checkpoint(const std::string& path, torch::serialize::InputArchive& archive) {
   if (!std::filesystem::exists(path)) throw Error("no checkpoint at '" + path + "'");
-  nlohmann::json meta;
-  try {
-    archive.load_from(path);
-    c10::IValue value;
-    if (!archive.try_read("meta", value) || !value.isString()) throw Error("");
-    meta = nlohmann::json::parse(value.toStringRef());
-    if (meta.value("format", "") != kFormat) throw Error("");
-  } catch (const std::exception&) {
-    throw Error("'" + path + "' is not a readable ffr checkpoint (truncated, corrupt or another format)");
-  }
+  // libtorch's unpickler crashes on some malformed archives (found by fuzzing,
+  // docs/reliability.md), so a first open in a child process turns a crash into an Error.
+  // One thread there: OpenMP does not survive a fork in a process that already used it.
+  run_isolated(
+      [&] {
+        torch::set_num_threads(1);
+        torch::serialize::InputArchive probe;
+        open_archive(path, probe);
+      },
+      "'" + path + "' is not a readable ffr checkpoint", kOpenTimeLimit);
+  const nlohmann::json meta = open_archive(path, archive);
+  const std::string malformed = "'" + path + "' is an ffr checkpoint with malformed metadata: ";
   CheckpointInfo info;
-  info.seed = meta["seed"].get<std::uint64_t>();
-  info.iteration = meta["iteration"].get<int>();
-  info.agent_steps = meta["agent_steps"].get<std::int64_t>();
-  info.elapsed = meta["elapsed"].get<double>();
-  info.observation_size = meta["observation_size"].get<int>();
-  info.settings = meta["settings"];
-  // Checkpoints before the module count was stored: their task was a named one of
+  info.seed = field<std::uint64_t>(meta, "seed", malformed);
+  info.iteration = field<int>(meta, "iteration", malformed);
+  info.agent_steps = field<std::int64_t>(meta, "agent_steps", malformed);
+  info.elapsed = field<double>(meta, "elapsed", malformed);
+  info.observation_size = field<int>(meta, "observation_size", malformed);
+  info.settings = field<nlohmann::json>(meta, "settings", malformed);
+  info.rng_state = field<std::string>(meta, "rng_state", malformed);
+  info.history = field<std::vector<nlohmann::json>>(meta, "history", malformed);
+  // The networks are built from these before any tensor is read, so they are checked first:
+  // a corrupt size would otherwise allocate without bound.
+  RunSettings settings;
+  try {
+    settings = run_settings_from_json(info.settings);
+    validate(settings.env);
+    validate(settings.learn);
+  } catch (const Error& e) {
+    throw Error(malformed + "its settings: " + e.what());
+  }
+  // Checkpoints written before the module count was stored ran a named task of
   // task.modules modules.
-  info.modules = meta.contains("modules") ? meta["modules"].get<int>()
-                                          : info.settings["task"]["modules"].get<int>();
-  info.rng_state = meta["rng_state"].get<std::string>();
-  info.history = meta["history"].get<std::vector<nlohmann::json>>();
+  info.modules = meta.contains("modules") ? field<int>(meta, "modules", malformed) : settings.env.task.modules;
+  if (info.iteration < 0 || info.agent_steps < 0 || !(info.elapsed >= 0)) {
+    throw Error(malformed + "negative progress counts");
+  }
+  if (info.modules < 1 || info.modules > kMaxModules) {
+    throw Error(malformed + "module count " + std::to_string(info.modules) + " outside [1, " +
+                std::to_string(kMaxModules) + "]");
+  }
+  if (info.observation_size != observation_size(settings.env.observation)) {
+    throw Error(malformed + "observation size " + std::to_string(info.observation_size) + " where its settings give " +
+                std::to_string(observation_size(settings.env.observation)));
+  }
   return info;
 }
 

@@ -79,7 +79,7 @@ void validate(const LearnSettings& s) {
   require(s.worlds >= 1 && s.worlds <= 4096, "worlds", "must be in [1, 4096]", s.worlds);
   require(s.env_threads >= 1 && s.env_threads <= 256, "env_threads", "must be in [1, 256]", s.env_threads);
   require(s.torch_threads >= 1 && s.torch_threads <= 256, "torch_threads", "must be in [1, 256]", s.torch_threads);
-  require(s.hidden >= 1, "hidden", "must be >= 1", s.hidden);
+  require(s.hidden >= 1 && s.hidden <= 4096, "hidden", "must be in [1, 4096]", s.hidden);
   require(s.layers >= 1 && s.layers <= 8, "layers", "must be in [1, 8]", s.layers);
   require(s.lr > 0, "lr", "must be > 0", s.lr);
   require(s.adam_eps > 0, "adam_eps", "must be > 0", s.adam_eps);

@@ -370,10 +370,6 @@ std::unique_ptr<Trainer> Trainer::resume(const std::string& dir) {
   torch::serialize::InputArchive archive;
   const CheckpointInfo info = read_checkpoint(path, archive);
   auto trainer = std::make_unique<Trainer>(run_settings_from_json(info.settings), info.seed, dir);
-  if (trainer->env_->observation_size() != info.observation_size) {
-    throw Error("checkpoint '" + path + "' has observation size " + std::to_string(info.observation_size) +
-                " but its settings give " + std::to_string(trainer->env_->observation_size()));
-  }
   load_learner(path, archive, trainer->learner());
   trainer->iteration_ = info.iteration;
   trainer->agent_steps_ = info.agent_steps;
@@ -381,6 +377,7 @@ std::unique_ptr<Trainer> Trainer::resume(const std::string& dir) {
   trainer->history_ = info.history;
   std::istringstream rng(info.rng_state);
   rng >> trainer->rng_;
+  if (!rng) throw Error("'" + path + "' is an ffr checkpoint with malformed metadata: its generator state");
   return trainer;
 }
 

@@ -13,11 +13,12 @@ ffr_fuzz_target(fuzz_shape)
 target_link_libraries(fuzz_shape PRIVATE ffr_env)
 ffr_fuzz_target(fuzz_episode)
 target_link_libraries(fuzz_episode PRIVATE ffr_env)
-# The learner's settings and the dataset reader are compiled in alone: the libraries they
-# live in include libtorch, whose 1.13 headers clang 14 does not compile as C++20 (so the
-# checkpoint loader has no fuzz target; docs/reliability.md).
-ffr_fuzz_target(fuzz_settings ${PROJECT_SOURCE_DIR}/src/learn/learn_settings.cpp)
-target_link_libraries(fuzz_settings PRIVATE ffr_env)
+ffr_fuzz_target(fuzz_settings)
+target_link_libraries(fuzz_settings PRIVATE ffr_learn)
+ffr_fuzz_target(fuzz_checkpoint)
+target_link_libraries(fuzz_checkpoint PRIVATE ffr_learn)
+# The dataset reader is compiled in alone, so that the fuzz build need not build the whole
+# analysis library (OMPL, cairo, MPI) for two files.
 ffr_fuzz_target(fuzz_dataset ${PROJECT_SOURCE_DIR}/src/analysis/dataset.cpp ${PROJECT_SOURCE_DIR}/src/analysis/hdf5_file.cpp)
 target_link_libraries(fuzz_dataset PRIVATE ffr_env ${HDF5_C_LIBRARIES})
 target_include_directories(fuzz_dataset SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
