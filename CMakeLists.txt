@@ -51,6 +51,7 @@ endif()
 include(cmake/ProjectOptions.cmake)
 include(cmake/Version.cmake)
 
+add_subdirectory(src/deploy)
 add_subdirectory(src/core)
 add_subdirectory(src/env)
 add_subdirectory(src/plan)

@@ -23,6 +23,7 @@ void add_train(CLI::App& app, Run& run);
 void add_eval(CLI::App& app, Run& run);
 void add_plan(CLI::App& app, Run& run);
 void add_dataset(CLI::App& app, Run& run);
+void add_export(CLI::App& app, Run& run);
 void add_compare(CLI::App& app, Run& run);
 void add_sweep_alpha(CLI::App& app, Run& run);
 void add_analyze(CLI::App& app, Run& run);

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   ffr::cli::add_eval(app, run);
   ffr::cli::add_plan(app, run);
   ffr::cli::add_dataset(app, run);
+  ffr::cli::add_export(app, run);
   ffr::cli::add_compare(app, run);
   ffr::cli::add_sweep_alpha(app, run);
   ffr::cli::add_analyze(app, run);

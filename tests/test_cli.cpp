@@ -187,4 +187,21 @@ TEST_F(Cli, DatasetRecordsThePlannersEpisodes) {
   EXPECT_GT(fs::file_size(file), 0u);
 }
 
+TEST_F(Cli, ExportWritesAPolicyFileAndRefusesToOverwriteIt) {
+  const std::string out = (dir_ / "appo-r2t.ffrp").string();
+  const std::string policy = std::string(FFR_SOURCE_DIR) + "/data/policies/appo-r2t";
+  const Outcome first = ffr("export --policy " + policy + " --out " + out);
+  ASSERT_EQ(first.status, 0) << first.output;
+  EXPECT_THAT(first.output, HasSubstr("wrote " + out));
+  std::ifstream in(out, std::ios::binary);
+  std::string magic(4, '\0');
+  in.read(magic.data(), 4);
+  EXPECT_EQ(magic, "FFRP");
+  expect_error(ffr("export --policy " + policy + " --out " + out), "--overwrite");
+  EXPECT_EQ(ffr("export --policy " + policy + " --out " + out + " --overwrite").status, 0);
+  expect_error(ffr("export --policy " + write("junk.pt", "junk") + " --out " + (dir_ / "x.ffrp").string()),
+               "is not a readable ffr checkpoint");
+  EXPECT_FALSE(fs::exists(dir_ / "x.ffrp"));
+}
+
 }  // namespace

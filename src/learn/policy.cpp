@@ -32,11 +32,16 @@ PolicyController::PolicyController(const std::string& path, bool deterministic, 
   load_learner(file, archive, *learner_);
 }
 
-void PolicyController::begin_episode(Env& env, std::uint64_t seed) {
+std::vector<float> PolicyController::coordination(int modules, std::uint64_t seed) {
   rng_.seed(mix_seed(seed ^ 0xac7ULL));
-  coordination_.resize(env.size());
-  noise_.resize(env.size());
-  method_->begin_episode(coordination_, noise_, rng_);
+  std::vector<float> values(modules);
+  noise_.resize(modules);
+  method_->begin_episode(values, noise_, rng_);
+  return values;
+}
+
+void PolicyController::begin_episode(Env& env, std::uint64_t seed) {
+  coordination_ = coordination(env.size(), seed);
   env.set_coordination(coordination_);
 }
 

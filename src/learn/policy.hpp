@@ -23,6 +23,9 @@ class PolicyController final : public Controller {
 
   const CheckpointInfo& info() const { return info_; }
   const RunSettings& settings() const { return settings_; }
+  /// Each module's coordination input for an episode of `seed`, as begin_episode sets it.
+  std::vector<float> coordination(int modules, std::uint64_t seed);
+  Actor& actor() { return learner_->actor(); }
 
  private:
   CheckpointInfo info_;

@@ -1,0 +1,154 @@
+// The exported policy (`ffr export`, src/deploy/policy_file.hpp): its plain-loop actions
+// equal libtorch's deterministic ones, a rollout driven by it scores what the checkpoint
+// scores, and a damaged file is refused with a status that says why.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <memory>
+#include <vector>
+
+#include "core/error.hpp"
+#include "deploy/policy_file.hpp"
+#include "env/controller.hpp"
+#include "env/env.hpp"
+#include "env/observation.hpp"
+#include "env/rollout.hpp"
+#include "env/task.hpp"
+#include "learn/policy.hpp"
+#include "learn/policy_export.hpp"
+#include "scratch.hpp"
+
+namespace ffr {
+namespace {
+
+const std::string kShipped = std::string(FFR_SOURCE_DIR) + "/data/policies/appo-r2t";
+
+/// Drives every module with the exported policy, as each module would on board.
+class DeployedController final : public Controller {
+ public:
+  explicit DeployedController(const deploy::Policy& policy) : policy_(policy) {}
+  void begin_episode(Env& env, std::uint64_t) override {
+    std::vector<float> coordination(env.size());
+    for (int i = 0; i < env.size(); ++i) coordination[i] = policy_.coordination(i);
+    env.set_coordination(coordination);
+  }
+  void act(const Env& env, std::span<float> actions) override {
+    const auto obs = env.observations();
+    const std::size_t o = static_cast<std::size_t>(env.observation_size());
+    for (int i = 0; i < env.size(); ++i) policy_.act(obs.data() + i * o, actions.data() + i * Env::kActionSize);
+  }
+
+ private:
+  const deploy::Policy& policy_;
+};
+
+std::vector<unsigned char> exported_bytes(PolicyController& policy) {
+  return deploy::serialize(export_policy(policy, 0));
+}
+
+deploy::Policy loaded(const std::vector<unsigned char>& bytes) {
+  deploy::Policy p;
+  EXPECT_EQ(p.load(bytes.data(), bytes.size()), deploy::Status::ok);
+  return p;
+}
+
+TEST(Deploy, ExportedActionsEqualLibtorchOnTenThousandObservations) {
+  PolicyController torch_policy(kShipped, true, 0);
+  const deploy::Policy exported = loaded(exported_bytes(torch_policy));
+  const RunSettings& s = torch_policy.settings();
+  ASSERT_EQ(exported.observation_size(), observation_size(s.env.observation));
+  auto task = std::make_shared<const Task>(make_task(s.env.task, s.env.world.radius));
+  Env env(task, s.env);
+  std::vector<float> actions(static_cast<std::size_t>(env.size()) * Env::kActionSize), mine(Env::kActionSize);
+  std::size_t compared = 0;
+  double worst = 0;
+  EpisodeHooks hooks;
+  hooks.before_step = [&](const Env& e, std::span<const float> chosen) {
+    const std::size_t o = static_cast<std::size_t>(e.observation_size());
+    for (int i = 0; i < e.size(); ++i, ++compared) {
+      exported.act(e.observations().data() + i * o, mine.data());
+      for (int c = 0; c < Env::kActionSize; ++c) {
+        worst = std::max(worst, static_cast<double>(std::abs(mine[c] - chosen[i * Env::kActionSize + c])));
+      }
+    }
+  };
+  for (std::uint64_t seed = 1; compared < 10000; ++seed) run_episode(env, torch_policy, seed, actions, hooks);
+  std::printf("largest action difference over %zu observations: %.3g\n", compared, worst);
+  EXPECT_LE(worst, 1e-5);
+}
+
+TEST(Deploy, ARolloutOfTheExportedPolicyScoresWhatTheCheckpointScores) {
+  // The plain loops add in another order than libtorch's BLAS, so actions differ in the
+  // last bits, and the dynamics (contacts, latches) amplify that in some episodes. So each
+  // episode is compared, and the mean congruence must agree within the episodes' spread.
+  PolicyController torch_policy(kShipped, true, 0);
+  const deploy::Policy exported = loaded(exported_bytes(torch_policy));
+  EXPECT_EQ(exported.modules(), torch_policy.info().modules);
+  DeployedController deployed(exported);
+  const RunSettings& s = torch_policy.settings();
+  auto task = std::make_shared<const Task>(make_task(s.env.task, s.env.world.radius));
+  const RolloutOptions options{.episodes = 20, .seed = 11, .record = false};
+  const RolloutResult reference = run_rollout(task, s.env, torch_policy, options, false);
+  const RolloutResult mine = run_rollout(task, s.env, deployed, options, false);
+  ASSERT_EQ(mine.metrics.size(), reference.metrics.size());
+  int identical = 0;
+  for (std::size_t e = 0; e < mine.metrics.size(); ++e) {
+    identical += mine.metrics[e].congruence == reference.metrics[e].congruence ? 1 : 0;
+  }
+  std::printf("identical MC in %d of 20 episodes; mean MC %.2f against %.2f (SEM %.2f)\n", identical,
+              mine.summary.congruence.mean, reference.summary.congruence.mean, reference.summary.congruence.sem);
+  EXPECT_GE(identical, 15);
+  EXPECT_LE(std::abs(mine.summary.congruence.mean - reference.summary.congruence.mean),
+            2 * reference.summary.congruence.sem);
+}
+
+TEST(Deploy, ADamagedFileIsRefusedWithItsReason) {
+  PolicyController torch_policy(kShipped, true, 0);
+  const std::vector<unsigned char> good = exported_bytes(torch_policy);
+  deploy::Policy p;
+  for (std::size_t cut : {std::size_t{0}, std::size_t{3}, std::size_t{10}, good.size() / 2, good.size() - 1}) {
+    const deploy::Status s = p.load(good.data(), cut);
+    EXPECT_EQ(s, cut < 4 ? deploy::Status::not_a_policy : deploy::Status::truncated) << "cut at " << cut;
+  }
+  std::vector<unsigned char> bad = good;
+  bad[good.size() / 2] ^= 0x40;  // a weight's bit
+  EXPECT_EQ(p.load(bad.data(), bad.size()), deploy::Status::corrupt);
+  bad = good;
+  bad[4] = 9;  // the format version
+  EXPECT_EQ(p.load(bad.data(), bad.size()), deploy::Status::unsupported_version);
+  bad = good;
+  bad[8] = 0xff;  // the observation size no longer matches own + neighbours x slot
+  EXPECT_EQ(p.load(bad.data(), bad.size()), deploy::Status::corrupt);
+  bad = good;
+  bad.push_back(0);
+  EXPECT_EQ(p.load(bad.data(), bad.size()), deploy::Status::corrupt);
+  const std::string foreign = "PK\x03\x04 a zip archive, such as a checkpoint";
+  EXPECT_EQ(p.load(reinterpret_cast<const unsigned char*>(foreign.data()), foreign.size()),
+            deploy::Status::not_a_policy);
+  EXPECT_EQ(p.load_file("/nonexistent/policy.ffrp"), deploy::Status::cannot_open);
+  EXPECT_STREQ(deploy::describe(deploy::Status::truncated), "is truncated");
+}
+
+TEST(Deploy, WrittenFileLoadsAndRoundTrips) {
+  const std::filesystem::path dir = test::scratch_dir("deploy", "write");
+  const std::string file = (dir / "appo-r2t.ffrp").string();
+  write_exported_policy(kShipped, file, 0);
+  deploy::Policy p;
+  ASSERT_EQ(p.load_file(file.c_str()), deploy::Status::ok);
+  PolicyController torch_policy(kShipped, true, 0);
+  const deploy::PolicyData expected = export_policy(torch_policy, 0);
+  EXPECT_EQ(p.data().weights, expected.weights);
+  EXPECT_EQ(p.data().coordination, expected.coordination);
+  EXPECT_EQ(p.data().layers, static_cast<std::uint32_t>(torch_policy.settings().learn.layers));
+  std::ofstream(dir / "plain") << "a file, not a folder";
+  EXPECT_THROW(write_exported_policy(kShipped, (dir / "plain" / "x.ffrp").string(), 0), Error);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace ffr
