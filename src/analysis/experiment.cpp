@@ -117,7 +117,7 @@ std::string foreign_results(const std::string& out, const std::string& analysis)
   try {
     other = read_json((dir / "manifest.json").string()).value("analysis", "");
   } catch (const std::exception&) {
-    return "a manifest.json that no analysis wrote";
+    // Unreadable, or not an object: no analysis wrote it, as when it names none.
   }
   if (other == analysis) return "";
   return other.empty() ? "a manifest.json that no analysis wrote" : "the results of the " + other + " analysis (manifest.json)";
