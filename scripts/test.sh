@@ -1,19 +1,36 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds (warnings are errors), and runs the whole test suite.
-# FFR_SANITIZE=1 builds and tests with AddressSanitizer and UBSan instead.
+# Installs what is missing, builds (warnings are errors), and runs the whole test suite,
+# then a short smoke of every fuzz target (docs/reliability.md has the long runs).
+#   FFR_SANITIZE=1       builds and tests with AddressSanitizer and UBSan instead, in build-sanitize/;
+#   FFR_SANITIZE=thread  builds with ThreadSanitizer in build-tsan/ and runs the tests that use
+#                        threads: the thread pool, BatchEnv and training.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/install-deps.sh"
-build="$root/build"
-extra=(-DFFR_WERROR=ON)
-if [ "${FFR_SANITIZE:-0}" = 1 ]; then
-  build="$root/build-sanitize"
-  extra+=(-DFFR_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFFR_BUILD_BENCH=OFF)
-fi
-"$root/scripts/build.sh" "$build" "${extra[@]}"
-ctest --test-dir "$build" --output-on-failure -j "$(nproc)"
-# A short smoke of the fuzz targets (docs/reliability.md has the long runs). The dataset
-# target is left out while libhdf5 crashes on tests/fuzz/crashes/dataset/ (an open finding).
-if [ "${FFR_SANITIZE:-0}" != 1 ]; then
-  "$root/scripts/fuzz.sh" shape,settings,episode "${FFR_FUZZ_SECONDS:-20}"
-fi
+sanitize=${FFR_SANITIZE:-0}
+case "$sanitize" in
+  0)
+    "$root/scripts/build.sh" "$root/build" -DFFR_WERROR=ON
+    ctest --test-dir "$root/build" --output-on-failure -j "$(nproc)"
+    "$root/scripts/fuzz.sh" all "${FFR_FUZZ_SECONDS:-20}"
+    ;;
+  1)
+    "$root/scripts/build.sh" "$root/build-sanitize" -DFFR_WERROR=ON -DFFR_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+      -DFFR_BUILD_BENCH=OFF
+    ctest --test-dir "$root/build-sanitize" --output-on-failure -j "$(nproc)"
+    ;;
+  thread)
+    build="$root/build-tsan"
+    cmake -S "$root" -B "$build" -DFFR_WERROR=ON -DFFR_SANITIZE=thread -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+      -DFFR_BUILD_BENCH=OFF >/dev/null
+    cmake --build "$build" -j "$(nproc)" --target ffr test_thread_pool test_batch_env test_learn_train test_reliability
+    # halt_on_error: a race fails its test. The suppressions are for third-party code only.
+    TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$root/tests/tsan.supp" \
+      ctest --test-dir "$build" --output-on-failure -j "$(nproc)" \
+      -R '^(ThreadPool|BatchEnv|Training)\.|^Reliability\.TrainingIsTheSameOnOneAndTwoEnvironmentThreads$'
+    ;;
+  *)
+    echo "error: FFR_SANITIZE='$sanitize' is not 0, 1 or thread" >&2
+    exit 2
+    ;;
+esac
