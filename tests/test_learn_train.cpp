@@ -104,15 +104,17 @@ TEST(Training, TruncatedOrForeignCheckpointGivesAClearError) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr("checkpoint.pt"));
     EXPECT_THAT(e.what(), ::testing::HasSubstr("not a readable ffr checkpoint"));
   }
-  // Found by fuzzing: libtorch's unpickler crashed on this archive (in the sanitizer build).
-  const std::string crashed =
-      std::string(FFR_SOURCE_DIR) + "/tests/fuzz/corpus/checkpoint/regression-torch-segv-parseClassConstant.pt";
-  ASSERT_TRUE(fs::exists(crashed));
-  try {
-    PolicyController p(crashed, true, 0);
-    FAIL() << "the fuzzed checkpoint loaded";
-  } catch (const Error& e) {
-    EXPECT_THAT(e.what(), ::testing::HasSubstr("'" + crashed + "' is not a readable ffr checkpoint"));
+  // Found by fuzzing: libtorch crashed on these archives, in its unpickler (SEGV in the
+  // sanitizer build) and in Adam::load (an exception through a noexcept frame: terminate).
+  for (const char* name : {"regression-torch-segv-parseClassConstant.pt", "regression-adam-load-terminate.pt"}) {
+    const std::string crashed = std::string(FFR_SOURCE_DIR) + "/tests/fuzz/corpus/checkpoint/" + name;
+    ASSERT_TRUE(fs::exists(crashed));
+    try {
+      PolicyController p(crashed, true, 0);
+      FAIL() << "the fuzzed checkpoint " << name << " loaded";
+    } catch (const Error& e) {
+      EXPECT_THAT(e.what(), ::testing::HasSubstr("'" + crashed + "' is not a readable ffr checkpoint"));
+    }
   }
   std::ofstream(dir / "other.pt") << "not a zip archive at all";
   EXPECT_THROW(PolicyController((dir / "other.pt").string(), true, 0), Error);

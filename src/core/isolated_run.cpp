@@ -25,6 +25,9 @@ constexpr int kThrewOther = 3;
 [[noreturn]] void child_main(const std::function<void()>& job, int report) {
   const int null = ::open("/dev/null", O_WRONLY);
   if (null >= 0) ::dup2(null, STDERR_FILENO);
+  // A crash kills the child outright: the handlers it inherited (a sanitizer's, a fuzzer's)
+  // would report it, or save the input, as if the parent had crashed.
+  for (int crash : {SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT}) std::signal(crash, SIG_DFL);
   int code = kReturned;
   std::string message;
   try {

@@ -11,6 +11,7 @@
 #include "core/types.hpp"
 #include "env/observation.hpp"
 #include "learn/learn_settings.hpp"
+#include "learn/method.hpp"
 
 namespace ffr {
 namespace {
@@ -72,19 +73,10 @@ void write_checkpoint(const std::string& path, const CheckpointInfo& info, const
   write_file_atomic(path, bytes.str());
 }
 
-CheckpointInfo read_checkpoint(const std::string& path, torch::serialize::InputArchive& archive) {
-  if (!std::filesystem::exists(path)) throw Error("no checkpoint at '" + path + "'");
-  // libtorch's unpickler crashes on some malformed archives (found by fuzzing,
-  // docs/reliability.md), so a first open in a child process turns a crash into an Error.
-  // One thread there: OpenMP does not survive a fork in a process that already used it.
-  run_isolated(
-      [&] {
-        torch::set_num_threads(1);
-        torch::serialize::InputArchive probe;
-        open_archive(path, probe);
-      },
-      "'" + path + "' is not a readable ffr checkpoint", kOpenTimeLimit);
-  const nlohmann::json meta = open_archive(path, archive);
+namespace {
+
+/// The metadata as a CheckpointInfo, each field checked (see read_checkpoint).
+CheckpointInfo parse_info(const std::string& path, const nlohmann::json& meta) {
   const std::string malformed = "'" + path + "' is an ffr checkpoint with malformed metadata: ";
   CheckpointInfo info;
   info.seed = field<std::uint64_t>(meta, "seed", malformed);
@@ -120,6 +112,29 @@ CheckpointInfo read_checkpoint(const std::string& path, torch::serialize::InputA
                 std::to_string(observation_size(settings.env.observation)));
   }
   return info;
+}
+
+}  // namespace
+
+CheckpointInfo read_checkpoint(const std::string& path, torch::serialize::InputArchive& archive) {
+  if (!std::filesystem::exists(path)) throw Error("no checkpoint at '" + path + "'");
+  // libtorch crashes on some malformed archives, in its unpickler and in Adam::load (found
+  // by fuzzing, docs/reliability.md), so the whole load is first done in a child process,
+  // which turns a crash into an Error. One thread there: OpenMP does not survive a fork in
+  // a process that already used it.
+  run_isolated(
+      [&] {
+        torch::set_num_threads(1);
+        torch::serialize::InputArchive probe;
+        const CheckpointInfo info = parse_info(path, open_archive(path, probe));
+        const RunSettings settings = run_settings_from_json(info.settings);
+        const auto method = make_method(settings.learn, info.modules);
+        PpoLearner learner(settings.learn, *method, info.observation_size,
+                           method->critic_input_size(info.observation_size));
+        load_learner(path, probe, learner);
+      },
+      "'" + path + "' is not a readable ffr checkpoint", kOpenTimeLimit);
+  return parse_info(path, open_archive(path, archive));
 }
 
 void load_learner(const std::string& path, torch::serialize::InputArchive& archive, PpoLearner& learner) {
