@@ -14,6 +14,7 @@ packages=(
   libcairo2-dev libgif-dev
   gnuplot-nox libhdf5-dev libopenmpi-dev openmpi-bin
   clang-14 libclang-rt-14-dev  # the libFuzzer targets (scripts/fuzz.sh)
+  pybind11-dev python3-pybind11 python3-numpy python3-pytest  # the Python binding (python/)
 )
 
 missing=()

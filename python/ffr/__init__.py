@@ -1,0 +1,202 @@
+"""ffr for Python: the freeform-module simulator as a multi-agent environment.
+
+``ParallelEnv`` follows PettingZoo's Parallel API (one dict entry per module);
+``BatchEnv`` steps many worlds at once on numpy arrays that view ffr's own buffers.
+Bad input raises ``ValueError`` (or ``FileNotFoundError``) with the CLI's message.
+"""
+
+import numpy as np
+
+from . import _core
+
+__all__ = ["ParallelEnv", "BatchEnv", "Box", "shapes", "read_episode"]
+
+ACTION_SIZE = _core.action_size
+
+try:  # real spaces when gymnasium is there; PettingZoo and gymnasium are not in Debian 12
+    from gymnasium.spaces import Box
+except ImportError:
+
+    class Box:
+        """The subset of gymnasium.spaces.Box that ffr's spaces need."""
+
+        def __init__(self, low, high, shape, dtype=np.float32, seed=None):
+            self.shape = tuple(shape)
+            self.dtype = np.dtype(dtype)
+            self.low = np.full(self.shape, low, dtype=self.dtype)
+            self.high = np.full(self.shape, high, dtype=self.dtype)
+            self._rng = np.random.default_rng(seed)
+
+        def sample(self):
+            low = np.where(np.isfinite(self.low), self.low, -1.0)
+            high = np.where(np.isfinite(self.high), self.high, 1.0)
+            return self._rng.uniform(low, high).astype(self.dtype)
+
+        def contains(self, x):
+            x = np.asarray(x)
+            return x.shape == self.shape and bool(np.all(x >= self.low) and np.all(x <= self.high))
+
+        def __repr__(self):
+            return f"Box({self.low.min()}, {self.high.max()}, {self.shape}, {self.dtype})"
+
+
+def _overrides(overrides):
+    """{"world.v_max": 1.0} as the CLI's --set arguments."""
+    import json
+
+    return [f"{key}={value if isinstance(value, str) else json.dumps(value)}" for key, value in overrides.items()]
+
+
+class ParallelEnv:
+    """One self-reconfiguration task, each module an agent ("module_0", ...).
+
+    A module leaves ``agents`` once it terminates (the distributed protocol stops it) and
+    every module leaves when the episode ends. ``infos[agent]`` holds its mean-field
+    reward and the conflicts it caused in the step; when the episode ends, also the
+    episode's metrics (MC, AT, CR, ...).
+    """
+
+    metadata = {"name": "ffr_v0", "is_parallelizable": True}
+
+    def __init__(self, task="r2t", modules=12, config=None, overrides=None, seed=None):
+        self._env = _core.Env(task, modules, config or "", _overrides(overrides or {}))
+        self.possible_agents = [f"module_{i}" for i in range(self._env.modules)]
+        self.agents = []
+        self._index = {name: i for i, name in enumerate(self.possible_agents)}
+        self._seeds = np.random.default_rng(seed)
+        size = self._env.observation_size
+        self._observation_space = Box(-np.inf, np.inf, (size,), np.float32)
+        self._action_space = Box(-1.0, 1.0, (ACTION_SIZE,), np.float32)
+        self._actions = np.zeros((self._env.modules, ACTION_SIZE), dtype=np.float32)
+
+    @property
+    def num_agents(self):
+        return len(self.agents)
+
+    @property
+    def max_num_agents(self):
+        return len(self.possible_agents)
+
+    def observation_space(self, agent):
+        self._check_name(agent)
+        return self._observation_space
+
+    def action_space(self, agent):
+        self._check_name(agent)
+        return self._action_space
+
+    def reset(self, seed=None, options=None):
+        if seed is not None:
+            self._seeds = np.random.default_rng(seed)
+        self._env.reset(int(self._seeds.integers(0, 2**63)))
+        self.agents = list(self.possible_agents)
+        observations = self._env.observations()
+        return ({a: observations[i].copy() for i, a in enumerate(self.agents)}, {a: {} for a in self.agents})
+
+    def step(self, actions):
+        if not self.agents:
+            raise ValueError("step() after the episode ended: call reset() first")
+        unknown = [a for a in actions if a not in self._index]
+        if unknown:
+            raise ValueError(f"unknown agents {unknown}: the agents are module_0 .. module_{len(self.possible_agents) - 1}")
+        missing = [a for a in self.agents if a not in actions]
+        if missing:
+            raise ValueError(f"no action for active agents {missing}")
+        inactive = [a for a in actions if a not in self.agents]
+        if inactive:
+            raise ValueError(f"agents {inactive} are not active (terminated); give actions for env.agents only")
+        self._actions[:] = 0.0  # terminated modules hold still, as the protocol makes them
+        for agent, action in actions.items():
+            action = np.asarray(action, dtype=np.float32)
+            if action.shape != (ACTION_SIZE,):
+                raise ValueError(f"the action of {agent} must have shape ({ACTION_SIZE},), got {action.shape}")
+            self._actions[self._index[agent]] = action
+        self._env.step(self._actions)
+        acting = self.agents
+        observations, rewards = self._env.observations(), self._env.rewards()
+        mean_field, conflicts = self._env.mean_field_rewards(), self._env.step_conflicts()
+        stopped = self._env.terminated_modules()
+        done, truncated = self._env.done, self._env.truncated
+        obs, rew, term, trunc, infos = {}, {}, {}, {}, {}
+        for agent in acting:
+            i = self._index[agent]
+            obs[agent] = observations[i].copy()
+            rew[agent] = float(rewards[i])
+            term[agent] = bool(stopped[i] or (done and not truncated))
+            trunc[agent] = bool(truncated and not stopped[i])
+            infos[agent] = {"mean_field_reward": float(mean_field[i]), "conflicts": int(conflicts[i])}
+        if done:
+            metrics = self._env.metrics()
+            for agent in acting:
+                infos[agent]["metrics"] = metrics
+        self.agents = [a for a in acting if not (term[a] or trunc[a])]
+        return obs, rew, term, trunc, infos
+
+    def state(self):
+        """All observations, modules in order (for centralised critics)."""
+        return self._env.observations().copy()
+
+    def close(self):
+        self.agents = []
+
+    def _check_name(self, agent):
+        if agent not in self._index:
+            raise ValueError(f"unknown agent {agent!r}")
+
+
+class BatchEnv:
+    """``worlds`` worlds of ``modules`` modules, stepped together on ``threads`` threads.
+
+    ``observations`` (worlds, modules, obs), ``rewards`` and ``mean_field_rewards``
+    (worlds, modules), ``dones`` and ``truncations`` (worlds,) are read-only numpy views of
+    ffr's buffers: no copy, and they change in place at each step. A world whose episode
+    ends is reset at once; ``dones[b]`` says so for that step and ``final_metrics(b)`` has
+    its figures. The GIL is released while the worlds step.
+    """
+
+    def __init__(self, task="r2t", worlds=64, modules=12, threads=2, seed=0, config=None, overrides=None):
+        self._env = _core.BatchEnv(task, worlds, modules, threads, seed, config or "", _overrides(overrides or {}))
+        self.worlds, self.modules = self._env.worlds, self._env.modules
+        self.observation_size = self._env.observation_size
+        self.observations = self._env.observations
+        self.rewards = self._env.rewards
+        self.mean_field_rewards = self._env.mean_field_rewards
+        self.dones = self._env.dones
+        self.truncations = self._env.truncations
+
+    def reset(self, round=0):
+        self._env.reset(round)
+        return self.observations
+
+    def step(self, actions):
+        """``actions``: (worlds, modules, 3) in [-1, 1]; returns the observation view."""
+        self._env.step(actions)
+        return self.observations
+
+    def final_metrics(self, world):
+        return self._env.final_metrics(world)
+
+    @property
+    def episodes_finished(self):
+        return self._env.episodes_finished
+
+
+class _Shapes:
+    """Shapes as dicts of numpy arrays: positions (N, 2), parents (N, -1 for the root)."""
+
+    @staticmethod
+    def generate(name, modules):
+        return _core.generate_shape(name, modules)
+
+    @staticmethod
+    def load(path):
+        return _core.load_shape(path)
+
+
+shapes = _Shapes()
+
+
+def read_episode(path):
+    """An episode record (``ffr rollout``'s episodes/*.json) as numpy arrays: positions
+    (frames, N, 2), parents and terminated (frames, N), steps, goals, events, metrics."""
+    return _core.read_episode(path)
