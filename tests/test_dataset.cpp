@@ -341,6 +341,9 @@ TEST_F(DatasetFile, FilesThatCrashLibhdf5AreRefused) {
   expect_read_error(corpus + "regression-hdf5-segv-H5HG_read.h5", "it crashed the process that read it");
   ASSERT_TRUE(fs::exists(corpus + "regression-hdf5-segv-H5A__close.h5"));
   expect_read_error(corpus + "regression-hdf5-segv-H5A__close.h5", "cannot read dataset");
+  // This one made the reader allocate without bound, until the child's budget capped it.
+  ASSERT_TRUE(fs::exists(corpus + "regression-hdf5-unbounded-allocation.h5"));
+  expect_read_error(corpus + "regression-hdf5-unbounded-allocation.h5", "cannot read dataset");
 }
 
 TEST_F(DatasetFile, UnwritablePathIsNamed) {

@@ -3,8 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdint>
 #include <csignal>
 #include <cstdlib>
+#include <cstring>
+#include <new>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -18,10 +21,11 @@ namespace {
 using ::testing::HasSubstr;
 
 constexpr std::chrono::seconds kLimit{60};
+constexpr std::uint64_t kBudget = std::uint64_t{256} << 20;
 
 std::string error_of(const std::function<void()>& job, std::chrono::seconds limit = kLimit) {
   try {
-    run_isolated(job, "cannot read 'x'", limit);
+    run_isolated(job, "cannot read 'x'", limit, kBudget);
   } catch (const Error& e) {
     return e.what();
   }
@@ -30,7 +34,7 @@ std::string error_of(const std::function<void()>& job, std::chrono::seconds limi
 
 TEST(IsolatedRun, AJobThatReturnsReturns) {
   int calls = 0;
-  EXPECT_NO_THROW(run_isolated([&] { ++calls; }, "cannot read 'x'", kLimit));
+  EXPECT_NO_THROW(run_isolated([&] { ++calls; }, "cannot read 'x'", kLimit, kBudget));
   EXPECT_EQ(calls, 0);  // the job ran in the child, whose memory is its own
 }
 
@@ -50,8 +54,19 @@ TEST(IsolatedRun, ACrashComesBackAsAnError) {
 }
 
 TEST(IsolatedRun, TheParentGoesOnAfterACrash) {
-  EXPECT_THROW(run_isolated([] { std::raise(SIGKILL); }, "x", kLimit), Error);
-  EXPECT_NO_THROW(run_isolated([] {}, "x", kLimit));
+  EXPECT_THROW(run_isolated([] { std::raise(SIGKILL); }, "x", kLimit, kBudget), Error);
+  EXPECT_NO_THROW(run_isolated([] {}, "x", kLimit, kBudget));
+}
+
+TEST(IsolatedRun, AJobBeyondItsMemoryBudgetFailsWithoutTakingIt) {
+  const std::string refusal = error_of([] {
+    // Through a volatile pointer, so the compiler cannot elide the allocation.
+    static void* (*volatile allocate)(std::size_t) = std::malloc;
+    char* block = static_cast<char*>(allocate(std::size_t{2} << 30));  // 2 GB against 256 MB
+    if (block == nullptr) throw std::bad_alloc();
+    std::memset(block, 1, std::size_t{2} << 30);
+  });
+  EXPECT_THAT(refusal, HasSubstr("cannot read 'x': "));
 }
 
 TEST(IsolatedRun, AHungJobIsKilledAtTheLimit) {

@@ -104,9 +104,11 @@ TEST(Training, TruncatedOrForeignCheckpointGivesAClearError) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr("checkpoint.pt"));
     EXPECT_THAT(e.what(), ::testing::HasSubstr("not a readable ffr checkpoint"));
   }
-  // Found by fuzzing: libtorch crashed on these archives, in its unpickler (SEGV in the
-  // sanitizer build) and in Adam::load (an exception through a noexcept frame: terminate).
-  for (const char* name : {"regression-torch-segv-parseClassConstant.pt", "regression-adam-load-terminate.pt"}) {
+  // Found by fuzzing: libtorch crashed on two of these archives, in its unpickler (SEGV in
+  // the sanitizer build) and in Adam::load (an exception through a noexcept frame:
+  // terminate); the third made it allocate 14 GB for minutes, until a budget capped it.
+  for (const char* name : {"regression-torch-segv-parseClassConstant.pt", "regression-adam-load-terminate.pt",
+                           "regression-allocates-14-gb.pt"}) {
     const std::string crashed = std::string(FFR_SOURCE_DIR) + "/tests/fuzz/corpus/checkpoint/" + name;
     ASSERT_TRUE(fs::exists(crashed));
     try {

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -11,6 +12,8 @@
 #include <cstdint>
 #include <cstring>
 #include <exception>
+#include <fstream>
+#include <string>
 
 #include "core/error.hpp"
 
@@ -22,12 +25,27 @@ constexpr int kReturned = 0;
 constexpr int kThrewError = 2;
 constexpr int kThrewOther = 3;
 
-[[noreturn]] void child_main(const std::function<void()>& job, int report) {
+/// The process' data size (VmData: heap and private writable mappings), 0 if unknown.
+std::uint64_t data_bytes() {
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);) {
+    if (line.rfind("VmData:", 0) == 0) return std::stoull(line.substr(7)) * 1024;
+  }
+  return 0;
+}
+
+[[noreturn]] void child_main(const std::function<void()>& job, std::uint64_t memory_budget, int report) {
   const int null = ::open("/dev/null", O_WRONLY);
   if (null >= 0) ::dup2(null, STDERR_FILENO);
   // A crash kills the child outright: the handlers it inherited (a sanitizer's, a fuzzer's)
   // would report it, or save the input, as if the parent had crashed.
   for (int crash : {SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT}) std::signal(crash, SIG_DFL);
+  // A malformed size field can make a reader allocate without bound (a fuzzed checkpoint
+  // took 14 GB): RLIMIT_DATA caps what the job may add to what the process already maps.
+  if (const std::uint64_t have = data_bytes(); have > 0) {
+    const rlimit cap{have + memory_budget, have + memory_budget};
+    ::setrlimit(RLIMIT_DATA, &cap);
+  }
   int code = kReturned;
   std::string message;
   try {
@@ -72,7 +90,8 @@ bool read_until_closed(int fd, std::chrono::steady_clock::time_point deadline, s
 
 }  // namespace
 
-void run_isolated(const std::function<void()>& job, const std::string& what, std::chrono::seconds limit) {
+void run_isolated(const std::function<void()>& job, const std::string& what, std::chrono::seconds limit,
+                  std::uint64_t memory_budget) {
   int report[2];
   if (::pipe2(report, O_CLOEXEC) != 0) throw Error(what + ": cannot create a pipe: " + std::strerror(errno));
   const pid_t child = ::fork();
@@ -84,7 +103,7 @@ void run_isolated(const std::function<void()>& job, const std::string& what, std
   }
   if (child == 0) {
     ::close(report[0]);
-    child_main(job, report[1]);
+    child_main(job, memory_budget, report[1]);
   }
   ::close(report[1]);
   std::string message;

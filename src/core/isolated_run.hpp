@@ -1,5 +1,6 @@
 #pragma once
 #include <chrono>
+#include <cstdint>
 #include <functional>
 #include <string>
 
@@ -14,7 +15,10 @@ namespace ffr {
 /// threw one; Error("<what>: <message>") when it threw anything else; Error("<what>: it
 /// crashed the process that read it (<signal>)") when the child died; and, after killing
 /// it, Error("<what>: ... did not finish within <limit> s") when it ran past `limit`.
-/// The child's stderr is discarded: it would only repeat the crash report.
-void run_isolated(const std::function<void()>& job, const std::string& what, std::chrono::seconds limit);
+/// The child's stderr is discarded: it would only repeat the crash report. The child may
+/// allocate `memory_budget` bytes beyond what the process holds; past that its allocations
+/// fail, which comes back as an Error too.
+void run_isolated(const std::function<void()>& job, const std::string& what, std::chrono::seconds limit,
+                  std::uint64_t memory_budget);
 
 }  // namespace ffr

@@ -20,6 +20,12 @@ constexpr const char* kFormat = "ffr-checkpoint-1";
 // Opening a checkpoint takes milliseconds; a child still busy after this has hung.
 constexpr std::chrono::seconds kOpenTimeLimit{120};
 
+/// What loading a checkpoint may allocate: the networks and optimiser states are the file's
+/// contents, a few times over while libtorch unpacks them.
+std::uint64_t read_budget(const std::string& path) {
+  return (std::uint64_t{1} << 30) + 8 * static_cast<std::uint64_t>(std::filesystem::file_size(path));
+}
+
 /// Opens the archive and returns its metadata; throws Error unless it is an ffr checkpoint.
 nlohmann::json open_archive(const std::string& path, torch::serialize::InputArchive& archive) {
   try {
@@ -133,7 +139,7 @@ CheckpointInfo read_checkpoint(const std::string& path, torch::serialize::InputA
                            method->critic_input_size(info.observation_size));
         load_learner(path, probe, learner);
       },
-      "'" + path + "' is not a readable ffr checkpoint", kOpenTimeLimit);
+      "'" + path + "' is not a readable ffr checkpoint", kOpenTimeLimit, read_budget(path));
   return parse_info(path, open_archive(path, archive));
 }
 
