@@ -2,6 +2,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <chrono>
 #include <cstdint>
 #include <csignal>
@@ -67,6 +71,36 @@ TEST(IsolatedRun, AJobBeyondItsMemoryBudgetFailsWithoutTakingIt) {
     std::memset(block, 1, std::size_t{2} << 30);
   });
   EXPECT_THAT(refusal, HasSubstr("cannot read 'x': "));
+}
+
+TEST(IsolatedRun, TheChildEndsWithItsParent) {
+  int pipe_fds[2];
+  ASSERT_EQ(::pipe(pipe_fds), 0);
+  const pid_t parent = ::fork();
+  ASSERT_GE(parent, 0);
+  if (parent == 0) {  // a process that waits on a hung child, as `ffr eval` would
+    try {
+      run_isolated([&] {
+        const pid_t me = ::getpid();
+        if (::write(pipe_fds[1], &me, sizeof me) != sizeof me) std::_Exit(1);
+        std::this_thread::sleep_for(std::chrono::hours(1));
+      }, "x", std::chrono::seconds(3600), kBudget);
+    } catch (...) {
+    }
+    std::_Exit(0);
+  }
+  pid_t child = 0;
+  ASSERT_EQ(::read(pipe_fds[0], &child, sizeof child), static_cast<ssize_t>(sizeof child));
+  ::kill(parent, SIGKILL);
+  ::waitpid(parent, nullptr, 0);
+  bool gone = false;
+  for (int k = 0; k < 200 && !gone; ++k) {  // the kernel delivers the death signal at once
+    gone = ::kill(child, 0) != 0 && errno == ESRCH;
+    if (!gone) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_TRUE(gone) << "the reading child outlived its parent";
+  ::close(pipe_fds[0]);
+  ::close(pipe_fds[1]);
 }
 
 TEST(IsolatedRun, AHungJobIsKilledAtTheLimit) {

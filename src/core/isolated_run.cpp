@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -40,6 +41,8 @@ std::uint64_t data_bytes() {
   // A crash kills the child outright: the handlers it inherited (a sanitizer's, a fuzzer's)
   // would report it, or save the input, as if the parent had crashed.
   for (int crash : {SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT}) std::signal(crash, SIG_DFL);
+  // The child ends with its parent (killed, or interrupted), not minutes later on its own.
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
   // A malformed size field can make a reader allocate without bound (a fuzzed checkpoint
   // took 14 GB): RLIMIT_DATA caps what the job may add to what the process already maps.
   if (const std::uint64_t have = data_bytes(); have > 0) {
