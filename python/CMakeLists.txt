@@ -9,8 +9,3 @@ ffr_project_target(ffr_python)
 set_target_properties(ffr_core ffr_env PROPERTIES POSITION_INDEPENDENT_CODE ON)
 configure_file(ffr/__init__.py ${CMAKE_BINARY_DIR}/python/ffr/__init__.py COPYONLY)
 
-if(FFR_BUILD_TESTS)
-  add_test(NAME python COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  set_tests_properties(python PROPERTIES TIMEOUT 300
-                       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FFR_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
-endif()

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds (warnings are errors), and runs the whole test suite,
-# then a short smoke of every fuzz target (docs/reliability.md has the long runs).
+# Installs what is missing, builds (warnings are errors), and runs the whole test suite: the
+# C++ tests, the Python binding's tests, then a short smoke of every fuzz target
+# (docs/reliability.md has the long runs).
 #   FFR_SANITIZE=1       builds and tests with AddressSanitizer and UBSan instead, in build-sanitize/;
 #   FFR_SANITIZE=thread  builds with ThreadSanitizer in build-tsan/ and runs the tests that use
 #                        threads: the thread pool, BatchEnv and training.
@@ -12,6 +13,9 @@ case "$sanitize" in
   0)
     "$root/scripts/build.sh" "$root/build" -DFFR_WERROR=ON
     ctest --test-dir "$root/build" --output-on-failure -j "$(nproc)"
+    # The Python binding's tests, on Debian's interpreter (docs/python.md).
+    PYTHONPATH="$root/build/python" FFR_SOURCE_DIR="$root" /usr/bin/python3 -m pytest -q -p no:cacheprovider \
+      "$root/python/tests"
     "$root/scripts/fuzz.sh" all "${FFR_FUZZ_SECONDS:-20}"
     ;;
   1)
