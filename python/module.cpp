@@ -4,7 +4,6 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include <cmath>
 #include <nlohmann/json.hpp>
 #include <filesystem>
 #include <memory>
@@ -58,7 +57,7 @@ py::array_t<T> view(std::span<const T> data, std::vector<py::ssize_t> shape, py:
   return a;
 }
 
-/// `actions` as a float32 C-contiguous array of exactly `rows` x 3, finite.
+/// `actions` as a float32 C-contiguous array of exactly `shape`; the values are Env's to check.
 py::array_t<float, py::array::c_style | py::array::forcecast> checked_actions(const py::handle& actions,
                                                                               std::vector<py::ssize_t> shape) {
   auto a = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(actions);
@@ -69,10 +68,6 @@ py::array_t<float, py::array::c_style | py::array::forcecast> checked_actions(co
     for (py::ssize_t s : shape) want += (want.empty() ? "" : ", ") + std::to_string(s);
     for (py::ssize_t s : got) have += (have.empty() ? "" : ", ") + std::to_string(s);
     throw Error("actions must have shape (" + want + "), got (" + have + ")");
-  }
-  const float* p = a.data();
-  for (py::ssize_t k = 0; k < a.size(); ++k) {
-    if (!std::isfinite(p[k])) throw Error("actions must be finite, got " + std::to_string(p[k]) + " at index " + std::to_string(k));
   }
   return a;
 }
@@ -116,12 +111,11 @@ class PyEnv {
   py::array_t<float> mean_field_rewards(py::handle self) const {
     return view(env_.mean_field_rewards(), {env_.size()}, self);
   }
-  /// How many conflicts each module caused in the last step.
+  /// How many conflicts each module caused in the last step: the log's last entries.
   std::vector<int> step_conflicts() const {
     std::vector<int> counts(env_.size(), 0);
-    for (const ConflictEvent& e : env_.events()) {
-      if (e.step == env_.step_count()) ++counts[e.cause];
-    }
+    const auto& events = env_.events();
+    for (auto e = events.rbegin(); e != events.rend() && e->step == env_.step_count(); ++e) ++counts[e->cause];
     return counts;
   }
   std::vector<bool> terminated_modules() const {
@@ -137,7 +131,6 @@ class PyEnv {
   bool done() const { return env_.done(); }
   bool truncated() const { return env_.truncated(); }
   py::dict metrics() const { return metrics_dict(env_.metrics()); }
-  double v_max() const { return settings_.world.v_max; }
 
  private:
   EnvSettings settings_;

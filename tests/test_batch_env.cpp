@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -198,9 +200,13 @@ TEST(BatchEnv, NonFiniteActionThrowsFromEveryThread) {
   for (int world : {0, 2}) {
     for (float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()}) {
       BatchEnv batch(task, s, 3, 2, 1);
-      std::vector<float> actions(static_cast<std::size_t>(batch.agents()) * Env::kActionSize, 0.0f);
+      // Motor commands that move every module, so a world that stepped would show it.
+      std::vector<float> actions(static_cast<std::size_t>(batch.agents()) * Env::kActionSize, 0.5f);
       actions[(static_cast<std::size_t>(world) * batch.modules() + 4) * Env::kActionSize + 1] = bad;
+      const std::vector<float> before(batch.observations().begin(), batch.observations().end());
       EXPECT_THROW(batch.step(actions), Error) << "world " << world;
+      // No world stepped, not even those before the bad one.
+      EXPECT_TRUE(std::equal(before.begin(), before.end(), batch.observations().begin())) << "world " << world;
       // The pool survives the exception: a good step afterwards works.
       std::fill(actions.begin(), actions.end(), 0.0f);
       EXPECT_NO_THROW(batch.step(actions));

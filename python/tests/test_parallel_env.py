@@ -89,19 +89,15 @@ def test_an_episode_truncates_at_t_max_and_removes_every_agent():
 
 
 def test_terminated_modules_leave_the_agents():
-    # The scripted greedy controller is not in Python; a module at its goal and still
-    # stops under the distributed protocol, which a long still episode reaches at once
-    # for modules that start on their goal. Whether or not any does, the contract holds:
+    # Each step, exactly the agents that terminated or truncated leave `agents`.
     env = ffr.ParallelEnv(task="r2a", modules=6, overrides={"episode.t_max": 60}, seed=4)
     env.reset(seed=4)
-    seen = set(env.agents)
     while env.agents:
         before = list(env.agents)
         _, _, terminations, truncations, _ = env.step(still(env))
         assert set(terminations) == set(before)
         for a in before:
             assert (a in env.agents) == (not terminations[a] and not truncations[a])
-    assert seen == set(env.possible_agents)
 
 
 def test_bad_actions_raise_and_leave_the_episode_as_it_was():

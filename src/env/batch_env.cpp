@@ -53,6 +53,12 @@ void BatchEnv::step(std::span<const float> actions) {
     throw Error("expected " + std::to_string(agents() * Env::kActionSize) + " actions, got " +
                 std::to_string(actions.size()));
   }
+  // Every stepping world's actions are checked before any world steps, so a rejected step
+  // leaves the whole batch as it was (a world's own check would stop only that world).
+  const std::size_t per_world = static_cast<std::size_t>(modules_) * Env::kActionSize;
+  for (int b = 0; b < worlds(); ++b) {
+    if (!envs_[b].done()) envs_[b].check_actions(actions.subspan(b * per_world, per_world));
+  }
   pool_.run([&](int shard) {
     const int begin = shard * worlds() / pool_.threads(), end = (shard + 1) * worlds() / pool_.threads();
     for (int b = begin; b < end; ++b) step_world(b, actions);

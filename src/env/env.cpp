@@ -98,10 +98,8 @@ void Env::reset(std::uint64_t seed) {
   }
 }
 
-void Env::step(std::span<const float> actions) {
-  if (done_) return;
+void Env::check_actions(std::span<const float> actions) const {
   const int n = size();
-  // Checked before anything changes, so a rejected step leaves the episode as it was.
   if (actions.size() != static_cast<std::size_t>(n) * kActionSize) {
     throw Error("expected " + std::to_string(n * kActionSize) + " actions (" + std::to_string(n) +
                 " modules x " + std::to_string(kActionSize) + "), got " + std::to_string(actions.size()));
@@ -114,6 +112,13 @@ void Env::step(std::span<const float> actions) {
       }
     }
   }
+}
+
+void Env::step(std::span<const float> actions) {
+  if (done_) return;
+  // Checked before anything changes, so a rejected step leaves the episode as it was.
+  check_actions(actions);
+  const int n = size();
   ++step_;
   step_causes_ = 0;
   const LinkGraph links_before = world_->links();

@@ -40,7 +40,11 @@ class Env {
   /// depends only on its seed.
   void reset(std::uint64_t seed);
   /// One control step; `actions` is N x 3, clipped to [-1, 1] here. Ignored once done().
+  /// Throws Error, with the episode left as it was, unless check_actions accepts them.
   void step(std::span<const float> actions);
+  /// Throws Error naming the module and component unless `actions` holds N x 3 finite
+  /// numbers: what step() requires, for callers that must check before stepping anything.
+  void check_actions(std::span<const float> actions) const;
 
   /// Optional: record every frame and event into `record` (nullptr stops recording).
   void record_into(EpisodeRecord* record);

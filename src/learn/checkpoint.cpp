@@ -52,35 +52,6 @@ T field(const nlohmann::json& meta, const char* key, const std::string& malforme
   }
 }
 
-}  // namespace
-
-void write_checkpoint(const std::string& path, const CheckpointInfo& info, const PpoLearner& learner) {
-  torch::serialize::OutputArchive archive;
-  const nlohmann::json meta = {{"format", kFormat},
-                               {"seed", info.seed},
-                               {"iteration", info.iteration},
-                               {"agent_steps", info.agent_steps},
-                               {"elapsed", info.elapsed},
-                               {"observation_size", info.observation_size},
-                               {"modules", info.modules},
-                               {"settings", info.settings},
-                               {"rng_state", info.rng_state},
-                               {"history", info.history}};
-  archive.write("meta", c10::IValue(meta.dump()));
-  learner.save(archive);
-  // Serialised in memory, then written by write_file_atomic: libtorch's own file writer
-  // aborts the process (from a destructor) when a write fails, e.g. on a full disk.
-  std::ostringstream bytes;
-  try {
-    archive.save_to(bytes);
-  } catch (const c10::Error& e) {
-    throw Error("cannot serialise checkpoint '" + path + "': " + e.what_without_backtrace());
-  }
-  write_file_atomic(path, bytes.str());
-}
-
-namespace {
-
 /// The metadata as a CheckpointInfo, each field checked (see read_checkpoint).
 CheckpointInfo parse_info(const std::string& path, const nlohmann::json& meta) {
   const std::string malformed = "'" + path + "' is an ffr checkpoint with malformed metadata: ";
@@ -120,7 +91,34 @@ CheckpointInfo parse_info(const std::string& path, const nlohmann::json& meta) {
   return info;
 }
 
+
 }  // namespace
+
+void write_checkpoint(const std::string& path, const CheckpointInfo& info, const PpoLearner& learner) {
+  torch::serialize::OutputArchive archive;
+  const nlohmann::json meta = {{"format", kFormat},
+                               {"seed", info.seed},
+                               {"iteration", info.iteration},
+                               {"agent_steps", info.agent_steps},
+                               {"elapsed", info.elapsed},
+                               {"observation_size", info.observation_size},
+                               {"modules", info.modules},
+                               {"settings", info.settings},
+                               {"rng_state", info.rng_state},
+                               {"history", info.history}};
+  archive.write("meta", c10::IValue(meta.dump()));
+  learner.save(archive);
+  // Serialised in memory, then written by write_file_atomic: libtorch's own file writer
+  // aborts the process (from a destructor) when a write fails, e.g. on a full disk.
+  std::ostringstream bytes;
+  try {
+    archive.save_to(bytes);
+  } catch (const c10::Error& e) {
+    throw Error("cannot serialise checkpoint '" + path + "': " + e.what_without_backtrace());
+  }
+  write_file_atomic(path, bytes.str());
+}
+
 
 CheckpointInfo read_checkpoint(const std::string& path, torch::serialize::InputArchive& archive) {
   if (!std::filesystem::exists(path)) throw Error("no checkpoint at '" + path + "'");
@@ -133,11 +131,7 @@ CheckpointInfo read_checkpoint(const std::string& path, torch::serialize::InputA
         torch::set_num_threads(1);
         torch::serialize::InputArchive probe;
         const CheckpointInfo info = parse_info(path, open_archive(path, probe));
-        const RunSettings settings = run_settings_from_json(info.settings);
-        const auto method = make_method(settings.learn, info.modules);
-        PpoLearner learner(settings.learn, *method, info.observation_size,
-                           method->critic_input_size(info.observation_size));
-        load_learner(path, probe, learner);
+        load_checkpoint_learner(path, info, run_settings_from_json(info.settings), probe);
       },
       "'" + path + "' is not a readable ffr checkpoint", kOpenTimeLimit, read_budget(path));
   return parse_info(path, open_archive(path, archive));
@@ -149,6 +143,16 @@ void load_learner(const std::string& path, torch::serialize::InputArchive& archi
   } catch (const c10::Error&) {
     throw Error("checkpoint '" + path + "' does not fit these settings (network shapes differ) or is corrupt");
   }
+}
+
+CheckpointLearner load_checkpoint_learner(const std::string& path, const CheckpointInfo& info,
+                                          const RunSettings& settings, torch::serialize::InputArchive& archive) {
+  CheckpointLearner loaded;
+  loaded.method = make_method(settings.learn, info.modules);
+  loaded.learner = std::make_unique<PpoLearner>(settings.learn, *loaded.method, info.observation_size,
+                                                loaded.method->critic_input_size(info.observation_size));
+  load_learner(path, archive, *loaded.learner);
+  return loaded;
 }
 
 }  // namespace ffr

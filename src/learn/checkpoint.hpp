@@ -1,5 +1,6 @@
 #pragma once
 #include <cstdint>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -31,5 +32,14 @@ void write_checkpoint(const std::string& path, const CheckpointInfo& info, const
 CheckpointInfo read_checkpoint(const std::string& path, torch::serialize::InputArchive& archive);
 /// Loads the networks and optimiser states from an opened checkpoint.
 void load_learner(const std::string& path, torch::serialize::InputArchive& archive, PpoLearner& learner);
+
+/// A trained policy's method and learner, sized from its checkpoint's info and settings.
+struct CheckpointLearner {
+  std::unique_ptr<Method> method;
+  std::unique_ptr<PpoLearner> learner;
+};
+/// Builds them and loads their networks and optimiser states from the opened `archive`.
+CheckpointLearner load_checkpoint_learner(const std::string& path, const CheckpointInfo& info,
+                                          const RunSettings& settings, torch::serialize::InputArchive& archive);
 
 }  // namespace ffr

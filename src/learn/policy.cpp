@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <filesystem>
+#include <utility>
 
 #include "core/error.hpp"
 #include "env/env.hpp"
@@ -26,10 +27,9 @@ PolicyController::PolicyController(const std::string& path, bool deterministic, 
                 " but this task's settings give " + std::to_string(observation_size) +
                 " (observation.neighbours must match)");
   }
-  method_ = make_method(settings_.learn, info_.modules);
-  learner_ = std::make_unique<PpoLearner>(settings_.learn, *method_, info_.observation_size,
-                                          method_->critic_input_size(info_.observation_size));
-  load_learner(file, archive, *learner_);
+  CheckpointLearner loaded = load_checkpoint_learner(file, info_, settings_, archive);
+  method_ = std::move(loaded.method);
+  learner_ = std::move(loaded.learner);
 }
 
 std::vector<float> PolicyController::coordination(int modules, std::uint64_t seed) {
