@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "common.hpp"
 #include "core/error.hpp"
 #include "core/file_io.hpp"
 #include "env/batch_env.hpp"
@@ -19,21 +20,10 @@
 #include "env/shape_io.hpp"
 #include "env/shapes.hpp"
 #include "env/task.hpp"
-
-namespace py = pybind11;
+#include "render/render.hpp"
 
 namespace ffr::python {
 namespace {
-
-/// The CLI's message, as FileNotFoundError when the file is missing, else ValueError.
-[[noreturn]] void missing(const std::string& what, const std::string& path) {
-  PyErr_SetString(PyExc_FileNotFoundError, ("cannot read " + what + " '" + path + "': no such file").c_str());
-  throw py::error_already_set();
-}
-
-void require_file(const std::string& what, const std::string& path) {
-  if (!path.empty() && !std::filesystem::exists(path)) missing(what, path);
-}
 
 EnvSettings settings_for(const std::string& task, int modules, const std::string& config,
                          const std::vector<std::string>& overrides) {
@@ -41,20 +31,6 @@ EnvSettings settings_for(const std::string& task, int modules, const std::string
   std::vector<std::string> all = {"task.name=" + task, "task.modules=" + std::to_string(modules)};
   all.insert(all.end(), overrides.begin(), overrides.end());
   return load_env_settings(config, all);
-}
-
-/// A read-only array over memory that `owner` keeps alive: no copy.
-template <class T>
-py::array_t<T> view(std::span<const T> data, std::vector<py::ssize_t> shape, py::handle owner) {
-  std::vector<py::ssize_t> strides(shape.size());
-  py::ssize_t stride = sizeof(T);
-  for (std::size_t k = shape.size(); k-- > 0;) {
-    strides[k] = stride;
-    stride *= shape[k];
-  }
-  py::array_t<T> a(shape, strides, data.data(), owner);
-  py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
-  return a;
 }
 
 /// `actions` as a float32 C-contiguous array of exactly `shape`; the values are Env's to check.
@@ -131,6 +107,19 @@ class PyEnv {
   bool done() const { return env_.done(); }
   bool truncated() const { return env_.truncated(); }
   py::dict metrics() const { return metrics_dict(env_.metrics()); }
+  py::array_t<std::uint8_t> render(int pixels_per_unit, bool labels) const {
+    RenderOptions options;
+    options.pixels_per_unit = pixels_per_unit;
+    options.labels = labels;
+    RgbImage image;
+    {
+      py::gil_scoped_release release;
+      image = render_frame(env_, options);
+    }
+    py::array_t<std::uint8_t> rgb({py::ssize_t{image.height}, py::ssize_t{image.width}, py::ssize_t{3}});
+    std::copy(image.pixels.begin(), image.pixels.end(), rgb.mutable_data());
+    return rgb;
+  }
 
  private:
   EnvSettings settings_;
@@ -170,6 +159,9 @@ class PyBatchEnv {
   py::array_t<std::uint8_t> dones(py::handle self) const { return view(env_->dones(), {env_->worlds()}, self); }
   py::array_t<std::uint8_t> truncations(py::handle self) const {
     return view(env_->truncations(), {env_->worlds()}, self);
+  }
+  py::array_t<std::uint8_t> active(py::handle self) const {
+    return view(env_->active(), {env_->worlds(), env_->modules()}, self);
   }
   py::dict final_metrics(int world) const {
     if (world < 0 || world >= env_->worlds()) throw Error("world " + std::to_string(world) + " does not exist");
@@ -250,6 +242,7 @@ PYBIND11_MODULE(_core, m) {
       .def("step_conflicts", &PyEnv::step_conflicts)
       .def("terminated_modules", &PyEnv::terminated_modules)
       .def("metrics", &PyEnv::metrics)
+      .def("render", &PyEnv::render, py::arg("pixels_per_unit"), py::arg("labels"))
       .def_property_readonly("modules", &PyEnv::modules)
       .def_property_readonly("observation_size", &PyEnv::observation_size)
       .def_property_readonly("t_max", &PyEnv::t_max)
@@ -272,6 +265,7 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("dones", [](py::object self) { return self.cast<const PyBatchEnv&>().dones(self); })
       .def_property_readonly("truncations",
                              [](py::object self) { return self.cast<const PyBatchEnv&>().truncations(self); })
+      .def_property_readonly("active", [](py::object self) { return self.cast<const PyBatchEnv&>().active(self); })
       .def("final_metrics", &PyBatchEnv::final_metrics, py::arg("world"))
       .def_property_readonly("worlds", &PyBatchEnv::worlds)
       .def_property_readonly("modules", &PyBatchEnv::modules)
@@ -290,4 +284,5 @@ PYBIND11_MODULE(_core, m) {
       },
       py::arg("path"));
   m.def("read_episode", &read_episode, py::arg("path"));
+  bind_policy(m);
 }

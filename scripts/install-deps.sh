@@ -15,6 +15,7 @@ packages=(
   gnuplot-nox libhdf5-dev libopenmpi-dev openmpi-bin
   clang-14 libclang-rt-14-dev  # the libFuzzer targets (scripts/fuzz.sh)
   pybind11-dev python3-pybind11 python3-numpy python3-pytest  # the Python binding (python/)
+  python3-torch python3-venv python3-pip  # its PyTorch example, and pip install ./python
 )
 
 missing=()

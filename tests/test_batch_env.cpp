@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "env/batch_env.hpp"
+#include "env/controller.hpp"
 #include "env/env.hpp"
 #include "core/error.hpp"
 #include "env/rng.hpp"
@@ -246,6 +247,38 @@ TEST(BatchEnv, FinalStepRewardsSurviveTheAutoReset) {
   EXPECT_EQ(batch.env(0).step_count(), 0);
   EXPECT_EQ(batch.final_metrics(0).steps, 5);
   EXPECT_TRUE(batch.truncations()[0]);
+}
+
+TEST(BatchEnv, ActiveFollowsEachWorldsProtocolAndResets) {
+  // active(k) is the acting test the learners use: a running world and a module the
+  // distributed protocol has not stopped; with auto-reset off a finished world is inactive.
+  // Greedy modules reach their slots and stop.
+  EnvSettings s = short_episodes();
+  s.episode.t_max = 120;
+  for (const bool auto_reset : {true, false}) {
+    BatchEnv batch(task_of(s), s, 3, 2, 4);
+    batch.set_auto_reset(auto_reset);
+    EXPECT_TRUE(std::ranges::all_of(batch.active(), [](std::uint8_t a) { return a == 1; }));
+    const std::size_t per_world = static_cast<std::size_t>(batch.modules()) * Env::kActionSize;
+    std::vector<float> actions(per_world * batch.worlds());
+    GreedyController greedy;
+    int stopped = 0;
+    for (int t = 0; t < 130; ++t) {
+      for (int b = 0; b < batch.worlds(); ++b) greedy.act(batch.env(b), std::span(actions).subspan(b * per_world, per_world));
+      batch.step(actions);
+      for (int b = 0; b < batch.worlds(); ++b) {
+        const Env& e = batch.env(b);
+        for (int i = 0; i < batch.modules(); ++i) {
+          const bool acts = !e.done() && !(e.terminated_modules() & module_bit(i));
+          EXPECT_EQ(batch.active()[b * batch.modules() + i] != 0, acts) << auto_reset << " " << t << " " << b;
+          stopped += !e.done() && !acts;
+        }
+      }
+    }
+    EXPECT_GT(stopped, 0) << "greedy modules at their slots stop under the protocol";
+    batch.reset(1);
+    EXPECT_TRUE(std::ranges::all_of(batch.active(), [](std::uint8_t a) { return a == 1; }));
+  }
 }
 
 TEST(Env, BadActionsThrowAndLeaveTheEpisodeAlone) {

@@ -16,6 +16,8 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "env/env.hpp"
+#include "env/task.hpp"
 #include "render/colours.hpp"
 #include "render/gif_writer.hpp"
 #include "render/render.hpp"
@@ -368,6 +370,40 @@ TEST_F(RenderTest, InconsistentInputIsAnError) {
   options.gif_stride = 0;
   EXPECT_NE(error_of([&] { render_gif(rising_row(3, 2), path("bad.gif"), options); }).find("gif_stride"),
             std::string::npos);
+}
+
+TEST(RenderFrame, DrawsTheRunningEpisodeInAViewOfItsStartAndGoals) {
+  Configuration target = row_of_three();
+  target.translate(Vec2(0, 2));
+  EnvSettings settings;
+  settings.task.jitter = 0;
+  Env env(std::make_shared<const Task>(make_task("up", row_of_three(), target, false)), settings);
+  env.reset(1);
+  RenderOptions options;
+  options.labels = false;
+  const RgbImage image = render_frame(env, options);
+  // Modules span y in [-0.5, 0.5], goals y in [1.5, 2.5], x in [-0.5, 2.5]; one unit of margin,
+  // and a caption band under the scene.
+  EXPECT_EQ(image.width, 5 * 40);
+  EXPECT_GT(image.height, 5 * 40);
+  ASSERT_EQ(image.pixels.size(), static_cast<std::size_t>(image.width) * image.height * 3);
+  const auto at = [&](int x, int y) {
+    const std::uint8_t* p = image.pixels.data() + (static_cast<std::size_t>(y) * image.width + x) * 3;
+    return Rgb{p[0], p[1], p[2]};
+  };
+  // Module 0 is at world (0, 0): 1.5 units from the left, 1.5 above the scene's bottom edge.
+  EXPECT_TRUE(same_colour(at(60, 5 * 40 - 60), colours::moving.fill));
+  EXPECT_TRUE(same_colour(at(5, 5), colours::background));
+
+  std::vector<float> up(static_cast<std::size_t>(env.size()) * Env::kActionSize, 0.0f);
+  for (int i = 0; i < env.size(); ++i) up[static_cast<std::size_t>(i) * Env::kActionSize + 1] = 1.0f;
+  for (int t = 0; t < 5; ++t) env.step(up);
+  const RgbImage moved = render_frame(env, options);
+  EXPECT_EQ(moved.width, image.width);
+  EXPECT_EQ(moved.height, image.height);
+  EXPECT_NE(moved.pixels, image.pixels);
+  options.pixels_per_unit = 0;
+  EXPECT_NE(error_of([&] { render_frame(env, options); }).find("pixels_per_unit"), std::string::npos);
 }
 
 }  // namespace

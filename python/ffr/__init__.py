@@ -1,7 +1,8 @@
 """ffr for Python: the freeform-module simulator as a multi-agent environment.
 
 ``ParallelEnv`` follows PettingZoo's Parallel API (one dict entry per module);
-``BatchEnv`` steps many worlds at once on numpy arrays that view ffr's own buffers.
+``BatchEnv`` steps many worlds at once on numpy arrays that view ffr's own buffers;
+``load_policy`` acts with a policy that ``ffr train`` wrote.
 Bad input raises ``ValueError`` (or ``FileNotFoundError``) with the CLI's message.
 """
 
@@ -9,7 +10,7 @@ import numpy as np
 
 from . import _core
 
-__all__ = ["ParallelEnv", "BatchEnv", "Box", "shapes", "read_episode"]
+__all__ = ["ParallelEnv", "BatchEnv", "Box", "Policy", "load_policy", "shapes", "read_episode"]
 
 ACTION_SIZE = _core.action_size
 
@@ -56,9 +57,12 @@ class ParallelEnv:
     episode's metrics (MC, AT, CR, ...).
     """
 
-    metadata = {"name": "ffr_v0", "is_parallelizable": True}
+    metadata = {"name": "ffr_v0", "is_parallelizable": True, "render_modes": ["rgb_array"]}
 
-    def __init__(self, task="r2t", modules=12, config=None, overrides=None, seed=None):
+    def __init__(self, task="r2t", modules=12, config=None, overrides=None, seed=None, render_mode="rgb_array"):
+        if render_mode != "rgb_array":
+            raise ValueError(f"render_mode must be 'rgb_array' (the one ffr draws), got {render_mode!r}")
+        self.render_mode = render_mode
         self._env = _core.Env(task, modules, config or "", _overrides(overrides or {}))
         self.possible_agents = [f"module_{i}" for i in range(self._env.modules)]
         self.agents = []
@@ -136,6 +140,12 @@ class ParallelEnv:
         """All observations, modules in order (for centralised critics)."""
         return self._env.observations().copy()
 
+    def render(self, pixels_per_unit=40, labels=True):
+        """The current step as an RGB array (height, width, 3) of uint8: modules, latches,
+        target slots, rings on the modules that caused a conflict, and the step. The size is
+        the same for every step while the modules stay within the start's and target's extent."""
+        return self._env.render(int(pixels_per_unit), bool(labels))
+
     def close(self):
         self.agents = []
 
@@ -148,10 +158,13 @@ class BatchEnv:
     """``worlds`` worlds of ``modules`` modules, stepped together on ``threads`` threads.
 
     ``observations`` (worlds, modules, obs), ``rewards`` and ``mean_field_rewards``
-    (worlds, modules), ``dones`` and ``truncations`` (worlds,) are read-only numpy views of
-    ffr's buffers: no copy, and they change in place at each step. A world whose episode
-    ends is reset at once; ``dones[b]`` says so for that step and ``final_metrics(b)`` has
-    its figures. The GIL is released while the worlds step.
+    (worlds, modules), ``dones`` and ``truncations`` (worlds,), and ``active`` (worlds,
+    modules) are read-only numpy views of ffr's buffers: no copy, and they change in place
+    at each step. A world whose episode ends is reset at once; ``dones[b]`` says so for that
+    step and ``final_metrics(b)`` has its figures. ``active[b, i]`` is 1 when module i acts in
+    the next step: 0 once the distributed protocol has stopped it (its actions are then
+    ignored). A module's return ends at a step when ``dones[b]`` is set or it is no longer
+    active. The GIL is released while the worlds step.
     """
 
     def __init__(self, task="r2t", worlds=64, modules=12, threads=2, seed=0, config=None, overrides=None):
@@ -163,6 +176,7 @@ class BatchEnv:
         self.mean_field_rewards = self._env.mean_field_rewards
         self.dones = self._env.dones
         self.truncations = self._env.truncations
+        self.active = self._env.active
 
     def reset(self, round=0):
         self._env.reset(round)
@@ -179,6 +193,70 @@ class BatchEnv:
     @property
     def episodes_finished(self):
         return self._env.episodes_finished
+
+
+class Policy:
+    """A policy that ``ffr train`` wrote (its run folder or checkpoint.pt), acting as in
+    ``ffr eval``: one forward pass for every observation given.
+
+    Each observation's coordination input (APPO's alpha_i, CoPO's psi_i) is the policy's
+    own, written in by module index, so observations straight from ``ParallelEnv`` or
+    ``BatchEnv`` are right as they are. ``begin_episode(seed, modules)`` draws that input for
+    an episode (CoPO draws psi_i per episode) and seeds the sampler; the policy starts as
+    after ``begin_episode(0, trained_modules)``.
+    """
+
+    def __init__(self, path):
+        self._policy = _core.Policy(str(path))
+        self.algorithm = self._policy.algorithm
+        self.task = self._policy.task
+        self.observation_size = self._policy.observation_size
+        self.trained_modules = self._policy.trained_modules
+        self.modules = self.trained_modules
+
+    @property
+    def coordination(self):
+        """Each module's coordination input in the current episode."""
+        return np.asarray(self._policy.coordination, dtype=np.float32)
+
+    def begin_episode(self, seed, modules=None):
+        self.modules = self.trained_modules if modules is None else int(modules)
+        self._policy.begin_episode(int(seed), self.modules)
+
+    def act(self, observations, deterministic=True):
+        """Actions in [-1, 1] for ``observations``: an array (..., modules, obs) gives an
+        array (..., modules, 3), module i at index i of the second-to-last axis; a dict keyed
+        by agent ("module_3") gives a dict. Deterministic acts with the Gaussian mean;
+        otherwise it samples."""
+        if isinstance(observations, dict):
+            agents = list(observations)
+            index = np.array([_module_index(a) for a in agents], dtype=np.int32)
+            stacked = np.stack([np.asarray(observations[a], dtype=np.float32) for a in agents]) if agents else (
+                np.zeros((0, self.observation_size), dtype=np.float32))
+            actions = self._policy.act(stacked, index, bool(deterministic))
+            return {a: actions[k] for k, a in enumerate(agents)}
+        obs = np.asarray(observations, dtype=np.float32)
+        if obs.ndim < 2 or obs.shape[-1] != self.observation_size:
+            raise ValueError(f"observations must have shape (..., modules, {self.observation_size}), got {obs.shape}: "
+                             f"this policy was trained with observation size {self.observation_size}")
+        if obs.shape[-2] != self.modules:
+            raise ValueError(f"observations hold {obs.shape[-2]} modules but the episode has {self.modules}: "
+                             f"call begin_episode(seed, modules={obs.shape[-2]}) first")
+        index = np.broadcast_to(np.arange(obs.shape[-2], dtype=np.int32), obs.shape[:-1]).reshape(-1)
+        actions = self._policy.act(obs.reshape(-1, self.observation_size), index, bool(deterministic))
+        return actions.reshape(obs.shape[:-1] + (ACTION_SIZE,))
+
+
+def _module_index(agent):
+    prefix = "module_"
+    if not (isinstance(agent, str) and agent.startswith(prefix) and agent[len(prefix):].isdigit()):
+        raise ValueError(f"unknown agent {agent!r}: agents are named module_0, module_1, ...")
+    return int(agent[len(prefix):])
+
+
+def load_policy(path):
+    """The policy in ``path``: a run folder of ``ffr train`` or its checkpoint.pt."""
+    return Policy(path)
 
 
 class _Shapes:

@@ -1,10 +1,14 @@
 """BatchEnv: numpy views of ffr's buffers (no copy), the same worlds whatever the thread
 count, episodes that end and restart, and bad actions that raise."""
 
+import os
+
 import numpy as np
 import pytest
 
 import ffr
+
+SOURCE = os.environ.get("FFR_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
 
 
 def test_arrays_view_the_buffers_without_copying():
@@ -63,3 +67,23 @@ def test_bad_actions_and_sizes_raise():
     np.testing.assert_array_equal(before, env.observations)
     with pytest.raises(ValueError, match="worlds"):
         ffr.BatchEnv(task="r2t", worlds=0, modules=6)
+
+
+def test_active_drops_for_stopped_modules_until_their_world_restarts():
+    # The shipped APPO policy brings r2t's modules to their slots, where the protocol stops them.
+    policy = ffr.load_policy(os.path.join(SOURCE, "data", "policies", "appo-r2t"))
+    env = ffr.BatchEnv(task="r2t", worlds=3, modules=12, threads=2, seed=4)
+    env.reset()
+    assert env.active.shape == (3, 12) and env.active.all()
+    previous, stopped_seen, restarts = env.active.copy(), False, 0
+    for _ in range(150):
+        env.step(policy.act(env.observations))
+        for b in range(3):
+            if env.dones[b]:
+                assert env.active[b].all(), "a restarted world's modules all act"
+                restarts += 1
+            else:
+                assert not np.any(env.active[b] > previous[b]), "a stopped module stays stopped"
+                stopped_seen |= bool(np.any(env.active[b] < previous[b]))
+        previous = env.active.copy()
+    assert stopped_seen and restarts > 0

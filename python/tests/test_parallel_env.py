@@ -128,3 +128,24 @@ def test_bad_settings_raise_with_the_clis_message():
         ffr.ParallelEnv(task="nope", modules=6)
     with pytest.raises(FileNotFoundError, match="missing.json"):
         ffr.ParallelEnv(task="r2t", modules=6, config="missing.json")
+
+
+def test_render_draws_the_current_step_as_rgb():
+    env = ffr.ParallelEnv(task="r2t", modules=6, seed=1)
+    env.reset(seed=3)
+    first = env.render()
+    assert first.dtype == np.uint8 and first.ndim == 3 and first.shape[2] == 3
+    assert len(np.unique(first.reshape(-1, 3), axis=0)) > 10, "modules and slots on a background"
+    for _ in range(3):
+        env.step(still(env))
+    later = env.render()
+    assert later.shape == first.shape, "the frame keeps its size while modules stay within the task's extent"
+    assert not np.array_equal(later, first), "the step under the scene"
+    for _ in range(10):
+        env.step({a: np.array([1.0, 0.0, 0.0], dtype=np.float32) for a in env.agents})
+    moved = env.render()
+    assert moved.shape[1] > first.shape[1], "modules pushed beyond the extent widen the view"
+    large = env.render(pixels_per_unit=80)
+    assert abs(large.shape[1] - 2 * moved.shape[1]) <= 2 and large.shape[0] > moved.shape[0]
+    with pytest.raises(ValueError, match="pixels_per_unit"):
+        env.render(pixels_per_unit=0)

@@ -23,6 +23,7 @@ BatchEnv::BatchEnv(std::shared_ptr<const Task> task, const EnvSettings& settings
   global_rewards_.assign(worlds, 0.0f);
   dones_.assign(worlds, 0);
   truncations_.assign(worlds, 0);
+  active_.assign(agents, 1);
   final_metrics_.resize(worlds);
   episode_index_.assign(worlds, 0);
   envs_.reserve(worlds);
@@ -44,6 +45,7 @@ void BatchEnv::reset(std::uint64_t round) {
       envs_[b].reset(episode_seed(seed_, b, round));
       dones_[b] = truncations_[b] = 0;
       global_rewards_[b] = 0.0f;
+      set_active(b);
     }
   });
 }
@@ -77,9 +79,15 @@ void BatchEnv::step_world(int b, std::span<const float> actions) {
   global_rewards_[b] = static_cast<float>(env.global_reward());
   dones_[b] = env.done();
   truncations_[b] = env.truncated();
-  if (!env.done()) return;
+  if (!env.done()) {
+    set_active(b);
+    return;
+  }
   final_metrics_[b] = env.metrics();
-  if (!auto_reset_) return;
+  if (!auto_reset_) {
+    set_active(b);
+    return;
+  }
   // Env::reset zeroes the rewards it writes into our buffers, but this step's rewards are
   // those of the finished episode's last transition: keep them across the reset.
   const auto first_agent = static_cast<std::ptrdiff_t>(b) * modules_;
@@ -89,6 +97,14 @@ void BatchEnv::step_world(int b, std::span<const float> actions) {
   env.reset(episode_seed(seed_, b, ++episode_index_[b]));
   std::copy_n(reward.begin(), modules_, rewards_.begin() + first_agent);
   std::copy_n(mean_field.begin(), modules_, mean_field_rewards_.begin() + first_agent);
+  set_active(b);
+}
+
+void BatchEnv::set_active(int b) {
+  const Env& env = envs_[b];
+  for (int i = 0; i < modules_; ++i) {
+    active_[static_cast<std::size_t>(b) * modules_ + i] = !env.done() && !(env.terminated_modules() & module_bit(i));
+  }
 }
 
 }  // namespace ffr

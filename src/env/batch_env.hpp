@@ -39,6 +39,10 @@ class BatchEnv {
   std::span<const float> global_rewards() const { return global_rewards_; }
   std::span<const std::uint8_t> dones() const { return dones_; }
   std::span<const std::uint8_t> truncations() const { return truncations_; }
+  /// agents(): 1 when the module acts in the next step, 0 when the distributed protocol has
+  /// stopped it or its world waits for reset() (auto-reset off). A module's return ends at
+  /// a step exactly when dones()[world] is set or it is no longer active.
+  std::span<const std::uint8_t> active() const { return active_; }
   const EpisodeMetrics& final_metrics(int world) const { return final_metrics_[world]; }
   /// Episodes finished so far, over all worlds.
   std::int64_t episodes_finished() const { return episodes_finished_; }
@@ -48,6 +52,7 @@ class BatchEnv {
 
  private:
   void step_world(int b, std::span<const float> actions);
+  void set_active(int b);
 
   int modules_;
   int observation_size_;
@@ -55,7 +60,7 @@ class BatchEnv {
   std::vector<Env> envs_;
   std::vector<std::uint64_t> episode_index_;
   std::vector<float> observations_, rewards_, mean_field_rewards_, global_rewards_;
-  std::vector<std::uint8_t> dones_, truncations_;
+  std::vector<std::uint8_t> dones_, truncations_, active_;
   std::vector<EpisodeMetrics> final_metrics_;
   std::int64_t episodes_finished_ = 0;
   bool auto_reset_ = true;

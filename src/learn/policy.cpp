@@ -46,14 +46,18 @@ void PolicyController::begin_episode(Env& env, std::uint64_t seed) {
 }
 
 void PolicyController::act(const Env& env, std::span<float> actions) {
+  act(env.observations(), deterministic_, actions);
+}
+
+void PolicyController::act(std::span<const float> observations, bool deterministic, std::span<float> actions) {
   torch::NoGradGuard no_grad;
-  const auto obs = env.observations();
+  const auto rows = static_cast<long>(observations.size()) / info_.observation_size;
   const torch::Tensor input =
-      torch::from_blob(const_cast<float*>(obs.data()), {env.size(), env.observation_size()});
+      torch::from_blob(const_cast<float*>(observations.data()), {rows, info_.observation_size});
   const torch::Tensor mean = learner_->actor()->mean(input).contiguous();
   const std::span<const float> mu(mean.data_ptr<float>(), static_cast<std::size_t>(mean.numel()));
   constexpr std::size_t kAct = Env::kActionSize;
-  if (deterministic_) {
+  if (deterministic) {
     for (std::size_t k = 0; k < mu.size(); ++k) actions[k] = std::clamp(mu[k], -1.0f, 1.0f);
     return;
   }

@@ -20,6 +20,9 @@ class PolicyController final : public Controller {
 
   void begin_episode(Env& env, std::uint64_t seed) override;
   void act(const Env& env, std::span<float> actions) override;
+  /// Actions (rows x 3) for `observations` (rows x observation size, each with its
+  /// coordination input in place): the clipped mean when deterministic, else a sample.
+  void act(std::span<const float> observations, bool deterministic, std::span<float> actions);
 
   const CheckpointInfo& info() const { return info_; }
   const RunSettings& settings() const { return settings_; }

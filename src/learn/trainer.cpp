@@ -279,10 +279,7 @@ void Trainer::sample_actions(Buffers& buf, int t) {
 void Trainer::step_worlds(Buffers& buf, int t) {
   const int n = task_->size(), a = buf.agents;
   // A module-step is a sample when the module acted: its world ran and it had not stopped.
-  for (int b = 0; b < env_->worlds(); ++b) {
-    const Env& e = env_->env(b);
-    for (int i = 0; i < n; ++i) buf.acting[b * n + i] = !e.done() && !(e.terminated_modules() & module_bit(i));
-  }
+  std::ranges::copy(env_->active(), buf.acting.begin());
   env_->step(std::span<const float>(buf.clipped.data() + static_cast<std::ptrdiff_t>(t) * a * kAct,
                                     static_cast<std::size_t>(a) * kAct));
   const auto r = env_->rewards(), r_mf = env_->mean_field_rewards(), r_g = env_->global_rewards();

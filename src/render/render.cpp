@@ -1,6 +1,8 @@
 #include "render/render.hpp"
 
+#include <array>
 #include <cmath>
+#include <cstdint>
 
 #include "render/canvas.hpp"
 #include "render/gif_writer.hpp"
@@ -75,7 +77,7 @@ void render_film_strip(const EpisodeRecord& episode, std::vector<int> steps, con
   if (steps.empty()) steps = default_steps(episode);
   std::vector<Scene> panels;
   for (const int step : steps) {
-    panels.push_back(frame_scene(episode, frame_at_step(episode, step, path), step_caption(episode, step)));
+    panels.push_back(frame_scene(episode, frame_at_step(episode, step, path), step_caption(step, episode.dt)));
   }
   const StripLayout layout = strip_layout(panels, options);
   Canvas canvas(path, layout.width(), layout.height());
@@ -91,7 +93,7 @@ void render_gif(const EpisodeRecord& episode, const std::string& path, const Ren
   for (const std::size_t k : gif_frames(episode.frames.size(), options.gif_stride)) {
     const RecordedFrame& frame = episode.frames[k];
     scenes.push_back(
-        frame_scene(episode, frame, episode_title(episode) + "  \u2014  " + step_caption(episode, frame.step)));
+        frame_scene(episode, frame, episode_title(episode) + "  \u2014  " + step_caption(frame.step, episode.dt)));
   }
   const PanelLayout layout = panel_layout(scenes, options);
   GifWriter writer(path, layout.width, layout.height(), options.gif_delay_cs);
@@ -105,6 +107,45 @@ void render_gif(const EpisodeRecord& episode, const std::string& path, const Ren
     writer.add_frame(image.get());
   }
   write_output(path, writer.finish());
+}
+
+RgbImage render_frame(const Env& env, const RenderOptions& options) {
+  const std::string name = "an RGB frame";
+  check_options(options, name);
+  const Task& task = env.task();
+  // The start's scene only widens the view, so that the picture keeps its size while the
+  // modules move within the start's and the target's extent.
+  Scene start;
+  start.radius = task.start.radius;
+  start.positions = task.start.positions;
+  const std::array scenes = {env_scene(env, step_caption(env.step_count(), env.settings().world.dt)), start};
+  const PanelLayout layout = panel_layout(scenes, options);
+  const SurfaceHandle surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, layout.width, layout.height()));
+  check_cairo(cairo_surface_status(surface.get()), name);
+  {
+    const ContextHandle cr(cairo_create(surface.get()));
+    paint_background(cr.get());
+    draw_panel(cr.get(), scenes[0], layout, options);
+    check_cairo(cairo_status(cr.get()), name);
+  }
+  cairo_surface_flush(surface.get());
+  RgbImage image;
+  image.width = layout.width;
+  image.height = layout.height();
+  image.pixels.resize(static_cast<std::size_t>(image.width) * image.height * 3);
+  const unsigned char* data = cairo_image_surface_get_data(surface.get());
+  const int stride = cairo_image_surface_get_stride(surface.get());
+  for (int y = 0; y < image.height; ++y) {
+    // RGB24 keeps each pixel as a native-endian 32-bit word 0x00RRGGBB.
+    const auto* row = reinterpret_cast<const std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
+    std::uint8_t* out = image.pixels.data() + static_cast<std::size_t>(y) * image.width * 3;
+    for (int x = 0; x < image.width; ++x) {
+      out[3 * x] = static_cast<std::uint8_t>(row[x] >> 16);
+      out[3 * x + 1] = static_cast<std::uint8_t>(row[x] >> 8);
+      out[3 * x + 2] = static_cast<std::uint8_t>(row[x]);
+    }
+  }
+  return image;
 }
 
 }  // namespace ffr

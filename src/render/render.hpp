@@ -1,4 +1,5 @@
 #pragma once
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -6,6 +7,8 @@
 #include "env/record.hpp"
 
 namespace ffr {
+
+class Env;
 
 /// How pictures are drawn. Sizes are in pixels; everything else scales with the scene.
 struct RenderOptions {
@@ -32,5 +35,18 @@ void render_film_strip(const EpisodeRecord& episode, std::vector<int> steps,
 /// Writes the whole episode as an animated GIF.
 void render_gif(const EpisodeRecord& episode, const std::string& path,
                 const RenderOptions& options = {});
+
+/// An 8-bit RGB picture: `height` rows of `width` pixels, 3 bytes each, top row first.
+struct RgbImage {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> pixels;
+};
+
+/// Draws the running episode of `env` as one panel of the film strip: modules, latches,
+/// target slots, rings on the modules that caused a conflict so far, and the step. The view
+/// covers the start, the goals and every module, so the size stays the same while the
+/// modules stay within the start's and the target's extent.
+RgbImage render_frame(const Env& env, const RenderOptions& options = {});
 
 }  // namespace ffr

@@ -33,6 +33,15 @@ std::string seconds(double t) {
   return s;
 }
 
+/// Sets the conflict bits of every module that caused one of `events` at or before `step`.
+void ring_conflict_causes(Scene& scene, std::span<const ConflictEvent> events, int step) {
+  for (const ConflictEvent& event : events) {
+    if (event.step > step) continue;
+    if (scene.conflicts.empty()) scene.conflicts.resize(scene.positions.size());
+    scene.conflicts[event.cause] |= static_cast<std::uint8_t>(1U << static_cast<unsigned>(event.kind));
+  }
+}
+
 }  // namespace
 
 void check_options(const RenderOptions& options, const std::string& path) {
@@ -99,16 +108,26 @@ Scene frame_scene(const EpisodeRecord& episode, const RecordedFrame& frame, std:
   scene.goals = episode.goals;
   scene.target_parents = episode.target_parents;
   scene.caption = std::move(caption);
-  for (const ConflictEvent& event : episode.events) {
-    if (event.step > frame.step) continue;
-    if (scene.conflicts.empty()) scene.conflicts.resize(frame.positions.size());
-    scene.conflicts[event.cause] |= static_cast<std::uint8_t>(1U << static_cast<unsigned>(event.kind));
-  }
+  ring_conflict_causes(scene, episode.events, frame.step);
   return scene;
 }
 
-std::string step_caption(const EpisodeRecord& episode, int step) {
-  return "step " + std::to_string(step) + kDot + "t = " + seconds(step * episode.dt) + " s";
+Scene env_scene(const Env& env, std::string caption) {
+  const Task& task = env.task();
+  Scene scene;
+  scene.radius = task.start.radius;
+  scene.positions = env.positions();
+  scene.parents = env.parents();
+  scene.terminated = env.terminated_modules();
+  scene.goals = task.goal;
+  scene.target_parents = task.target_parent;
+  scene.caption = std::move(caption);
+  ring_conflict_causes(scene, env.events(), env.step_count());
+  return scene;
+}
+
+std::string step_caption(int step, double dt) {
+  return "step " + std::to_string(step) + kDot + "t = " + seconds(step * dt) + " s";
 }
 
 std::string episode_title(const EpisodeRecord& episode) {

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "env/configuration.hpp"
+#include "env/env.hpp"
 #include "env/record.hpp"
 #include "render/panel.hpp"
 #include "render/render.hpp"
@@ -26,8 +27,11 @@ const RecordedFrame& frame_at_step(const EpisodeRecord& episode, int step, const
 /// before the frame's step.
 Scene frame_scene(const EpisodeRecord& episode, const RecordedFrame& frame, std::string caption);
 
+/// The running episode of `env`, ringed like frame_scene. The spans point into `env`.
+Scene env_scene(const Env& env, std::string caption);
+
 /// "step 30 · t = 3.0 s"
-std::string step_caption(const EpisodeRecord& episode, int step);
+std::string step_caption(int step, double dt);
 /// "r2t · seed 7 · 12 modules"
 std::string episode_title(const EpisodeRecord& episode);
 
