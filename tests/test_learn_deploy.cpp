@@ -140,11 +140,15 @@ TEST(Deploy, WrittenFileLoadsAndRoundTrips) {
   write_exported_policy(kShipped, file, 0);
   deploy::Policy p;
   ASSERT_EQ(p.load_file(file.c_str()), deploy::Status::ok);
+  std::ifstream in(file, std::ios::binary);
+  const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  deploy::PolicyData read;
+  ASSERT_EQ(deploy::parse(bytes.data(), bytes.size(), read), deploy::Status::ok);
   PolicyController torch_policy(kShipped, true, 0);
   const deploy::PolicyData expected = export_policy(torch_policy, 0);
-  EXPECT_EQ(p.data().weights, expected.weights);
-  EXPECT_EQ(p.data().coordination, expected.coordination);
-  EXPECT_EQ(p.data().layers, static_cast<std::uint32_t>(torch_policy.settings().learn.layers));
+  EXPECT_EQ(read.weights, expected.weights);
+  EXPECT_EQ(read.coordination, expected.coordination);
+  EXPECT_EQ(read.layers, static_cast<std::uint32_t>(torch_policy.settings().learn.layers));
   std::ofstream(dir / "plain") << "a file, not a folder";
   EXPECT_THROW(write_exported_policy(kShipped, (dir / "plain" / "x.ffrp").string(), 0), Error);
   std::filesystem::remove_all(dir);

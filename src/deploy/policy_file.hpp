@@ -180,6 +180,19 @@ class Policy {
     const Status s = parse(bytes, size, parsed);
     if (s != Status::ok) return s;
     data_ = std::move(parsed);
+    // act() runs input-major (out += column_k * in_k): its inner loop then walks contiguous
+    // outputs with independent sums, which the compiler vectorises without reassociating.
+    std::size_t inputs = data_.observation_size;
+    for (std::size_t l = 0; l < data_.weights.size(); ++l) {
+      std::vector<float>& w = data_.weights[l];
+      const std::size_t outputs = data_.biases[l].size();
+      std::vector<float> columns(w.size());
+      for (std::size_t o = 0; o < outputs; ++o) {
+        for (std::size_t k = 0; k < inputs; ++k) columns[k * outputs + o] = w[o * inputs + k];
+      }
+      w = std::move(columns);
+      inputs = outputs;
+    }
     scratch_a_.assign(data_.hidden, 0.0f);
     scratch_b_.assign(data_.hidden, 0.0f);
     return Status::ok;
@@ -204,7 +217,6 @@ class Policy {
   /// Module i's coordination input, to be written at coordination_index() of its observation.
   float coordination(int module) const { return data_.coordination[static_cast<std::size_t>(module)]; }
   int coordination_index() const { return static_cast<int>(data_.coordination_index); }
-  const PolicyData& data() const { return data_; }
 
   /// The deterministic action: the actor's mean, clipped to [-1, 1] as the module executes
   /// it. `observation` holds observation_size() floats, `action` receives action_size().
@@ -216,10 +228,15 @@ class Policy {
       const bool last = l == data_.layers;
       const std::size_t outputs = last ? data_.action_size : data_.hidden;
       float* target = last ? action : out;
-      const float* w = data_.weights[l].data();
+      const float* bias = data_.biases[l].data();
+      const float* column = data_.weights[l].data();
+      for (std::size_t o = 0; o < outputs; ++o) target[o] = bias[o];
+      for (std::size_t k = 0; k < inputs; ++k, column += outputs) {
+        const float x = in[k];
+        for (std::size_t o = 0; o < outputs; ++o) target[o] += column[o] * x;
+      }
       for (std::size_t o = 0; o < outputs; ++o) {
-        float sum = data_.biases[l][o];
-        for (std::size_t k = 0; k < inputs; ++k) sum += w[o * inputs + k] * in[k];
+        const float sum = target[o];
         target[o] = last ? (sum < -1.0f ? -1.0f : (sum > 1.0f ? 1.0f : sum)) : std::tanh(sum);
       }
       in = target;
@@ -229,7 +246,7 @@ class Policy {
   }
 
  private:
-  PolicyData data_;
+  PolicyData data_;  ///< as parsed, but each layer's weights input-major: [in x out]
   mutable std::vector<float> scratch_a_, scratch_b_;
 };
 
