@@ -16,10 +16,15 @@
 namespace ffr::python {
 namespace {
 
+/// `path`, once it is known to exist: FileNotFoundError otherwise.
+const std::string& existing_policy(const std::string& path) {
+  require_file("policy", checkpoint_path(path));
+  return path;
+}
+
 class PyPolicy {
  public:
-  explicit PyPolicy(const std::string& path)
-      : controller_((require_file("policy", checkpoint_path(path)), path), true, 0) {
+  explicit PyPolicy(const std::string& path) : controller_(existing_policy(path), true, 0) {
     begin_episode(0, controller_.info().modules);
   }
 
