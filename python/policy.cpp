@@ -42,8 +42,9 @@ class PyPolicy {
     const int size = controller_.info().observation_size;
     auto obs = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(observations);
     if (!obs || obs.ndim() != 2 || obs.shape(1) != size) {
-      throw Error("observations must have shape (..., " + std::to_string(size) +
-                  "): this policy was trained with observation size " + std::to_string(size));
+      const std::string got = obs && obs.ndim() == 2 ? std::to_string(obs.shape(1)) : "another shape";
+      throw Error("observations must have shape (..., " + std::to_string(size) + "), got rows of " + got +
+                  ": this policy was trained with observation size " + std::to_string(size));
     }
     const auto index = py::array_t<int, py::array::c_style | py::array::forcecast>::ensure(modules);
     const py::ssize_t rows = obs.shape(0);

@@ -212,7 +212,11 @@ class Policy:
         self.task = self._policy.task
         self.observation_size = self._policy.observation_size
         self.trained_modules = self._policy.trained_modules
-        self.modules = self.trained_modules
+
+    @property
+    def modules(self):
+        """The module count of the current episode (begin_episode sets it)."""
+        return len(self._policy.coordination)
 
     @property
     def coordination(self):
@@ -220,8 +224,7 @@ class Policy:
         return np.asarray(self._policy.coordination, dtype=np.float32)
 
     def begin_episode(self, seed, modules=None):
-        self.modules = self.trained_modules if modules is None else int(modules)
-        self._policy.begin_episode(int(seed), self.modules)
+        self._policy.begin_episode(int(seed), self.trained_modules if modules is None else int(modules))
 
     def act(self, observations, deterministic=True):
         """Actions in [-1, 1] for ``observations``: an array (..., modules, obs) gives an
@@ -229,10 +232,11 @@ class Policy:
         by agent ("module_3") gives a dict. Deterministic acts with the Gaussian mean;
         otherwise it samples."""
         if isinstance(observations, dict):
+            if not observations:
+                return {}
             agents = list(observations)
             index = np.array([_module_index(a) for a in agents], dtype=np.int32)
-            stacked = np.stack([np.asarray(observations[a], dtype=np.float32) for a in agents]) if agents else (
-                np.zeros((0, self.observation_size), dtype=np.float32))
+            stacked = np.stack([np.asarray(observations[a], dtype=np.float32) for a in agents])
             actions = self._policy.act(stacked, index, bool(deterministic))
             return {a: actions[k] for k, a in enumerate(agents)}
         obs = np.asarray(observations, dtype=np.float32)

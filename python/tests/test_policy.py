@@ -72,4 +72,5 @@ def test_bad_policies_and_observations_raise_with_the_clis_message(tmp_path):
     with pytest.raises(ValueError, match="unknown agent"):
         policy.act({"robot": np.zeros(policy.observation_size, dtype=np.float32)})
     policy.begin_episode(0, modules=6)
+    assert policy.modules == 6 and policy.act({}) == {}
     assert policy.act(np.zeros((6, policy.observation_size), dtype=np.float32)).shape == (6, 3)

@@ -356,9 +356,8 @@ Dataset read_dataset(const std::string& path) {
   // libhdf5 crashes on some malformed files (fuzzing found two places, docs/reliability.md),
   // so a first read in a child process turns a crash into an Error; it costs one more read.
   // The arrays are the file's contents, compressed: allow for their expansion.
-  std::error_code ec;
-  const std::uint64_t budget = (std::uint64_t{1} << 30) + 16 * static_cast<std::uint64_t>(fs::file_size(path, ec));
-  run_isolated([&] { read_in_process(path); }, "cannot read dataset '" + path + "'", kReadTimeLimit, budget);
+  run_isolated([&] { read_in_process(path); }, "cannot read dataset '" + path + "'", kReadTimeLimit,
+               read_budget(path, 16));
   return read_in_process(path);
 }
 

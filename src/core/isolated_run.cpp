@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <cstring>
 #include <exception>
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -125,6 +126,12 @@ void run_isolated(const std::function<void()>& job, const std::string& what, std
   const std::string how = WIFSIGNALED(status) ? std::string(strsignal(WTERMSIG(status)))
                                               : "exit status " + std::to_string(WEXITSTATUS(status));
   throw Error(what + ": it crashed the process that read it (" + how + ")");
+}
+
+std::uint64_t read_budget(const std::string& path, std::uint64_t expansion) {
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  return (std::uint64_t{1} << 30) + (ec ? 0 : expansion * static_cast<std::uint64_t>(size));
 }
 
 }  // namespace ffr

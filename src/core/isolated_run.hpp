@@ -21,4 +21,8 @@ namespace ffr {
 void run_isolated(const std::function<void()>& job, const std::string& what, std::chrono::seconds limit,
                   std::uint64_t memory_budget);
 
+/// The memory budget for a job that reads the file `path`: 1 GiB plus `expansion` times the
+/// file's size (what the reader may unpack it into); 1 GiB when it cannot be sized.
+std::uint64_t read_budget(const std::string& path, std::uint64_t expansion);
+
 }  // namespace ffr

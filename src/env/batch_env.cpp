@@ -79,25 +79,23 @@ void BatchEnv::step_world(int b, std::span<const float> actions) {
   global_rewards_[b] = static_cast<float>(env.global_reward());
   dones_[b] = env.done();
   truncations_[b] = env.truncated();
-  if (!env.done()) {
-    set_active(b);
-    return;
+  if (env.done()) {
+    final_metrics_[b] = env.metrics();
+    if (auto_reset_) restart_world(b);
   }
-  final_metrics_[b] = env.metrics();
-  if (!auto_reset_) {
-    set_active(b);
-    return;
-  }
+  set_active(b);
+}
+
+void BatchEnv::restart_world(int b) {
   // Env::reset zeroes the rewards it writes into our buffers, but this step's rewards are
   // those of the finished episode's last transition: keep them across the reset.
   const auto first_agent = static_cast<std::ptrdiff_t>(b) * modules_;
   std::array<float, kMaxModules> reward{}, mean_field{};
   std::copy_n(rewards_.begin() + first_agent, modules_, reward.begin());
   std::copy_n(mean_field_rewards_.begin() + first_agent, modules_, mean_field.begin());
-  env.reset(episode_seed(seed_, b, ++episode_index_[b]));
+  envs_[b].reset(episode_seed(seed_, b, ++episode_index_[b]));
   std::copy_n(reward.begin(), modules_, rewards_.begin() + first_agent);
   std::copy_n(mean_field.begin(), modules_, mean_field_rewards_.begin() + first_agent);
-  set_active(b);
 }
 
 void BatchEnv::set_active(int b) {

@@ -52,6 +52,8 @@ class BatchEnv {
 
  private:
   void step_world(int b, std::span<const float> actions);
+  /// Auto-reset: world b starts its next episode, keeping the finished one's last rewards.
+  void restart_world(int b);
   void set_active(int b);
 
   int modules_;

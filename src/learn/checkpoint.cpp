@@ -20,11 +20,9 @@ constexpr const char* kFormat = "ffr-checkpoint-1";
 // Opening a checkpoint takes milliseconds; a child still busy after this has hung.
 constexpr std::chrono::seconds kOpenTimeLimit{120};
 
-/// What loading a checkpoint may allocate: the networks and optimiser states are the file's
-/// contents, a few times over while libtorch unpacks them.
-std::uint64_t read_budget(const std::string& path) {
-  return (std::uint64_t{1} << 30) + 8 * static_cast<std::uint64_t>(std::filesystem::file_size(path));
-}
+/// The networks and optimiser states are the file's contents, a few times over while
+/// libtorch unpacks them.
+constexpr std::uint64_t kLoadExpansion = 8;
 
 /// Opens the archive and returns its metadata; throws Error unless it is an ffr checkpoint.
 nlohmann::json open_archive(const std::string& path, torch::serialize::InputArchive& archive) {
@@ -91,7 +89,6 @@ CheckpointInfo parse_info(const std::string& path, const nlohmann::json& meta) {
   return info;
 }
 
-
 }  // namespace
 
 void write_checkpoint(const std::string& path, const CheckpointInfo& info, const PpoLearner& learner) {
@@ -119,7 +116,6 @@ void write_checkpoint(const std::string& path, const CheckpointInfo& info, const
   write_file_atomic(path, bytes.str());
 }
 
-
 CheckpointInfo read_checkpoint(const std::string& path, torch::serialize::InputArchive& archive) {
   if (!std::filesystem::exists(path)) throw Error("no checkpoint at '" + path + "'");
   // libtorch crashes on some malformed archives, in its unpickler and in Adam::load (found
@@ -133,7 +129,7 @@ CheckpointInfo read_checkpoint(const std::string& path, torch::serialize::InputA
         const CheckpointInfo info = parse_info(path, open_archive(path, probe));
         load_checkpoint_learner(path, info, run_settings_from_json(info.settings), probe);
       },
-      "'" + path + "' is not a readable ffr checkpoint", kOpenTimeLimit, read_budget(path));
+      "'" + path + "' is not a readable ffr checkpoint", kOpenTimeLimit, read_budget(path, kLoadExpansion));
   return parse_info(path, open_archive(path, archive));
 }
 
