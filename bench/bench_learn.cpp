@@ -58,8 +58,8 @@ void update(benchmark::State& state) {
   b.log_probs = torch::full({n}, -3.0f);
   b.modules = torch::arange(n, torch::kLong).remainder(12);
   b.noise = torch::zeros({n});
+  b.critic_input = b.observations;
   for (int k = 0; k < 3; ++k) {
-    b.critic_inputs.push_back(b.observations);
     b.returns.push_back(torch::randn({n}));
     b.old_values.push_back(torch::zeros({n}));
     b.advantages.push_back(torch::randn({n}));

@@ -62,6 +62,29 @@ TEST(Surrogate, ClipsRatiosOnTheRightSide) {
   EXPECT_NEAR(clipped_surrogate_loss(lp, old_lp, adv, 0.2).item<double>(), -(1.2 - 0.8 + 2.2) / 3, 1e-5);
 }
 
+TEST(Critics, EvaluatedTogetherEachGivesItsOwnDenormalisedValue) {
+  // values() evaluates every critic on one input; each row must be that critic's own
+  // denormalised output, for one, two and three hidden layers.
+  for (int layers : {1, 2, 3}) {
+    LearnSettings s;
+    s.hidden = 8;
+    s.layers = layers;
+    auto method = make_method(s, 4);
+    torch::manual_seed(2);
+    PpoLearner learner(s, *method, 6, 6);
+    for (int k = 0; k < 3; ++k) learner.normalizers()[k].update(torch::randn({32}) * (3.0 + k) + k);
+    const torch::Tensor input = torch::randn({10, 6});
+    const torch::Tensor values = learner.values(input);
+    ASSERT_EQ(values.sizes(), (std::vector<long>{3, 10})) << layers << " layers";
+    torch::NoGradGuard no_grad;
+    for (int k = 0; k < 3; ++k) {
+      Mlp critic = learner.critics()[k];
+      const torch::Tensor alone = learner.normalizers()[k].denormalize(critic->forward(input).squeeze(-1));
+      EXPECT_TRUE(torch::allclose(values[k], alone, 1e-5, 1e-5)) << "critic " << k << ", " << layers << " layers";
+    }
+  }
+}
+
 TEST(ValueNormalizer, RoundTripsAndTracksStatistics) {
   ValueNormalizer norm;
   const torch::Tensor x = torch::tensor({1.0f, 2.0f, 3.0f, 10.0f});
@@ -96,8 +119,8 @@ SampleBatch constructed_batch(int samples, int obs) {
   const torch::Tensor global = torch::randn({samples});
   const torch::Tensor sign = 1 - 2 * b.modules.to(torch::kFloat);
   b.advantages = {own, global * sign, global};
+  b.critic_input = b.observations;
   for (int k = 0; k < 3; ++k) {
-    b.critic_inputs.push_back(b.observations);
     b.returns.push_back(torch::zeros({samples}));
     b.old_values.push_back(torch::zeros({samples}));
   }

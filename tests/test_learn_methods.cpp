@@ -120,9 +120,9 @@ std::vector<torch::Tensor> actor_after_update(const std::string& method) {
   b.log_probs = torch::full({256}, -3.0f);
   b.modules = torch::arange(256, torch::kLong).remainder(2);
   b.noise = torch::zeros({256});
+  b.critic_input = b.observations;
   for (int k = 0; k < critics; ++k) {
     b.advantages.push_back(k == 0 ? torch::randn({256}) : torch::zeros({256}));
-    b.critic_inputs.push_back(b.observations);
     b.returns.push_back(torch::randn({256}) * 100);  // large value errors: the critics' norms dwarf the actor's
     b.old_values.push_back(torch::zeros({256}));
   }

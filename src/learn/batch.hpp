@@ -13,7 +13,7 @@ struct SampleBatch {
   torch::Tensor log_probs;      ///< [S] log pi_old(raw action)
   torch::Tensor modules;        ///< [S] int64 module index
   torch::Tensor noise;          ///< [S] coordination noise of the sample's episode
-  std::vector<torch::Tensor> critic_inputs;  ///< per critic, [S, in]
+  torch::Tensor critic_input;                ///< [S, in], what every critic reads
   std::vector<torch::Tensor> returns;        ///< per critic, [S] (GAE targets)
   std::vector<torch::Tensor> old_values;     ///< per critic, [S] denormalised
   std::vector<torch::Tensor> advantages;     ///< per critic, [S] raw GAE advantages

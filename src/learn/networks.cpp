@@ -22,11 +22,13 @@ torch::nn::Linear orthogonal_linear(int in, int out, double gain) {
 MlpImpl::MlpImpl(int inputs, int outputs, int hidden, int layers, double out_gain) {
   int width = inputs;
   for (int l = 0; l < layers; ++l) {
-    net_->push_back(orthogonal_linear(width, hidden, std::sqrt(2.0)));
+    linear_layers_.push_back(orthogonal_linear(width, hidden, std::sqrt(2.0)));
+    net_->push_back(linear_layers_.back());
     net_->push_back(torch::nn::Tanh());
     width = hidden;
   }
-  net_->push_back(orthogonal_linear(width, outputs, out_gain));
+  linear_layers_.push_back(orthogonal_linear(width, outputs, out_gain));
+  net_->push_back(linear_layers_.back());
   register_module("net", net_);
 }
 

@@ -1,5 +1,7 @@
 #pragma once
 #include <span>
+#include <vector>
+
 #include <torch/torch.h>
 
 #include "env/rng.hpp"
@@ -12,9 +14,12 @@ class MlpImpl : public torch::nn::Module {
  public:
   MlpImpl(int inputs, int outputs, int hidden, int layers, double out_gain);
   torch::Tensor forward(const torch::Tensor& x);
+  /// The linear layers in order; a tanh follows each but the last.
+  const std::vector<torch::nn::Linear>& linear_layers() const { return linear_layers_; }
 
  private:
   torch::nn::Sequential net_;
+  std::vector<torch::nn::Linear> linear_layers_;
 };
 TORCH_MODULE(Mlp);
 
@@ -25,6 +30,7 @@ class ActorImpl : public torch::nn::Module {
   /// `log_std_init` holds one initial log-std per action component.
   ActorImpl(int observation_size, int hidden, int layers, const std::vector<double>& log_std_init);
   torch::Tensor mean(const torch::Tensor& obs) { return mean_->forward(obs); }
+  const Mlp& mean_network() const { return mean_; }
   const torch::Tensor& log_std() const { return log_std_; }
 
  private:

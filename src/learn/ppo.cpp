@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "learn/actor_score.hpp"
+
 namespace ffr {
 namespace {
 
@@ -14,13 +16,6 @@ void copy_parameters(const torch::nn::Module& from, torch::nn::Module& to) {
   const auto source = from.parameters();
   auto target = to.parameters();
   for (std::size_t k = 0; k < source.size(); ++k) target[k].copy_(source[k]);
-}
-
-double dot(const std::vector<torch::Tensor>& a, const std::vector<torch::Tensor>& b) {
-  double sum = 0;
-  for (std::size_t k = 0; k < a.size(); ++k)
-    sum += (a[k].to(torch::kDouble) * b[k].to(torch::kDouble)).sum().item<double>();
-  return sum;
 }
 
 std::vector<double> initial_log_std(const LearnSettings& s) {
@@ -38,11 +33,16 @@ void for_each_minibatch(long n, int size, int epochs, Rng& rng, Fn fn) {
 
 }  // namespace
 
-torch::Tensor clipped_surrogate_loss(const torch::Tensor& log_probs, const torch::Tensor& old_log_probs,
-                                     const torch::Tensor& advantages, double clip) {
+torch::Tensor clipped_surrogate_terms(const torch::Tensor& log_probs, const torch::Tensor& old_log_probs,
+                                      const torch::Tensor& advantages, double clip) {
   const torch::Tensor ratio = torch::exp(log_probs - old_log_probs);
   const torch::Tensor clipped = torch::clamp(ratio, 1.0 - clip, 1.0 + clip);
-  return -torch::min(ratio * advantages, clipped * advantages).mean();
+  return -torch::min(ratio * advantages, clipped * advantages);
+}
+
+torch::Tensor clipped_surrogate_loss(const torch::Tensor& log_probs, const torch::Tensor& old_log_probs,
+                                     const torch::Tensor& advantages, double clip) {
+  return clipped_surrogate_terms(log_probs, old_log_probs, advantages, clip).mean();
 }
 
 Standardized standardize(const torch::Tensor& x) {
@@ -87,9 +87,13 @@ std::vector<torch::Tensor> PpoLearner::network_parameters() const {
   return all;
 }
 
-torch::Tensor PpoLearner::values(int k, const torch::Tensor& critic_input) {
+torch::Tensor PpoLearner::values(const torch::Tensor& critic_input) {
   torch::NoGradGuard no_grad;
-  return normalizers_[k].denormalize(critics_[k]->forward(critic_input).squeeze(-1));
+  std::vector<torch::Tensor> values;
+  for (std::size_t k = 0; k < critics_.size(); ++k) {
+    values.push_back(normalizers_[k].denormalize(critics_[k]->forward(critic_input).squeeze(-1)));
+  }
+  return torch::stack(values);
 }
 
 nlohmann::json PpoLearner::update(const SampleBatch& b, Rng& rng, const CloningTerm& cloning) {
@@ -121,9 +125,10 @@ nlohmann::json PpoLearner::update(const SampleBatch& b, Rng& rng, const CloningT
                                                       actor_->log_std(), b.raw_actions.index_select(0, idx));
     const torch::Tensor policy_loss =
         clipped_surrogate_loss(log_probs, old_log_probs, policy_advantage.values.index_select(0, idx), s_.clip);
+    const torch::Tensor critic_input = b.critic_input.index_select(0, idx);
     torch::Tensor value_loss = torch::zeros({});
     for (int k = 0; k < heads; ++k) {
-      const torch::Tensor v = critics_[k]->forward(b.critic_inputs[k].index_select(0, idx)).squeeze(-1);
+      const torch::Tensor v = critics_[k]->forward(critic_input).squeeze(-1);
       const torch::Tensor v_old = old_values[k].index_select(0, idx);
       const torch::Tensor target = targets[k].index_select(0, idx);
       const torch::Tensor v_clipped = v_old + (v - v_old).clamp(-s_.value_clip, s_.value_clip);
@@ -167,32 +172,23 @@ nlohmann::json PpoLearner::meta_step(const SampleBatch& b, const Standardized& p
                                      const torch::Tensor& global_advantage, Actor& old_actor, Rng& rng) {
   // SPEC §8.1. With g_J = -grad L_new(theta_{k+1}) and s_t = <g_J, grad log pi_old(a_t|o_t)>,
   // the coordination parameters descend -mean(w_t A^coord_t): w_t = s_t for the exact
-  // estimator, w_t = mean(s) = -<g_new, g_old> (CoPO's factorised c) otherwise.
-  const long n = b.size();
-  const auto new_parameters = actor_->parameters();
-  const auto old_parameters = old_actor->parameters();
+  // estimator, w_t = mean(s) = -<g_new, g_old> (CoPO's factorised c) otherwise. Both actors
+  // stay fixed during the meta epochs, so their scores are factored once for the batch and
+  // each minibatch's g_J and s_t are a few matrix products over its rows.
+  const ActorScore new_score(actor_, b.observations, b.raw_actions);
+  const ActorScore old_score(old_actor, b.observations, b.raw_actions);
+  // Each sample's slope dl_t / dlog pi_new(a_t|o_t) in L_new = mean(l_t), so that a
+  // minibatch's grad L_new is sum_t (slope_t / |minibatch|) grad log pi_new(a_t|o_t).
+  const torch::Tensor new_log_probs = new_score.log_probs().clone().requires_grad_();
+  const torch::Tensor slope = torch::autograd::grad(
+      {clipped_surrogate_terms(new_log_probs, b.log_probs, global_advantage, s_.clip).sum()}, {new_log_probs})[0];
   double weight_sum = 0;
   int minibatches = 0;
-  for_each_minibatch(n, s_.minibatch, s_.meta_epochs, rng, [&](const torch::Tensor& idx) {
-    const torch::Tensor obs = b.observations.index_select(0, idx);
-    const torch::Tensor raw = b.raw_actions.index_select(0, idx);
-    const torch::Tensor new_log_probs = gaussian_log_prob(actor_->mean(obs), actor_->log_std(), raw);
-    const torch::Tensor l_new = clipped_surrogate_loss(new_log_probs, b.log_probs.index_select(0, idx),
-                                                       global_advantage.index_select(0, idx), s_.clip);
-    std::vector<torch::Tensor> g_objective = torch::autograd::grad({l_new}, new_parameters);
-    for (torch::Tensor& g : g_objective) g = -g;
-    const torch::Tensor old_log_probs = gaussian_log_prob(old_actor->mean(obs), old_actor->log_std(), raw);
-    torch::Tensor weights;
-    if (exact_meta_gradient_) {
-      const torch::Tensor w = torch::ones({idx.size(0)}, torch::requires_grad());
-      const auto g_w = torch::autograd::grad({(w * old_log_probs).sum()}, old_parameters, {}, true, true);
-      torch::Tensor d = torch::zeros({});
-      for (std::size_t k = 0; k < g_w.size(); ++k) d = d + (g_w[k] * g_objective[k]).sum();
-      weights = torch::autograd::grad({d}, {w})[0].detach();
-    } else {
-      const auto g_old = torch::autograd::grad({old_log_probs.mean()}, old_parameters);
-      weights = torch::full({idx.size(0)}, dot(g_objective, g_old));
-    }
+  for_each_minibatch(b.size(), s_.minibatch, s_.meta_epochs, rng, [&](const torch::Tensor& idx) {
+    const ActorScore::Direction g_objective =
+        new_score.weighted_sum(idx, slope.index_select(0, idx) / -static_cast<double>(idx.size(0)));
+    torch::Tensor weights = old_score.inner_products(idx, g_objective);
+    if (!exact_meta_gradient_) weights = weights.mean().expand_as(weights);
     std::vector<torch::Tensor> advantages;
     for (const torch::Tensor& a : b.advantages) advantages.push_back(a.index_select(0, idx));
     const torch::Tensor modules = b.modules.index_select(0, idx), noise = b.noise.index_select(0, idx);

@@ -15,7 +15,10 @@
 
 namespace ffr {
 
-/// The clipped surrogate (4): -mean(min(rho A, clip(rho, 1 - eps, 1 + eps) A)).
+/// The per-sample terms of the clipped surrogate (4): -min(rho A, clip(rho, 1 - eps, 1 + eps) A).
+torch::Tensor clipped_surrogate_terms(const torch::Tensor& log_probs, const torch::Tensor& old_log_probs,
+                                      const torch::Tensor& advantages, double clip);
+/// The clipped surrogate (4): the mean of its terms.
 torch::Tensor clipped_surrogate_loss(const torch::Tensor& log_probs, const torch::Tensor& old_log_probs,
                                      const torch::Tensor& advantages, double clip);
 
@@ -36,8 +39,8 @@ class PpoLearner {
   Actor& actor() { return actor_; }
   const std::vector<Mlp>& critics() const { return critics_; }
   std::vector<ValueNormalizer>& normalizers() { return normalizers_; }
-  /// Denormalised values of critic k.
-  torch::Tensor values(int k, const torch::Tensor& critic_input);
+  /// Every critic's denormalised values, [critics, S].
+  torch::Tensor values(const torch::Tensor& critic_input);
 
   /// PPO epochs then, for methods that have one, the meta step. Returns loss figures.
   nlohmann::json update(const SampleBatch& batch, Rng& rng, const CloningTerm& cloning = {});

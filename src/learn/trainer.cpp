@@ -150,7 +150,7 @@ nlohmann::json Trainer::iterate() {
   const auto critics = method_->critics();
   const int heads = static_cast<int>(critics.size());
 
-  // Values of every stored state (one batched pass per critic), then GAE per critic.
+  // Values of every stored state (one batched pass of every critic), then GAE per critic.
   const torch::Tensor critic_in =
       torch::from_blob(buf.critic_inputs.data(), {static_cast<long>(used + 1) * a, buf.critic_in}).clone();
   std::vector<float> values(static_cast<std::size_t>(used + 1) * a), advantages(static_cast<std::size_t>(used) * a),
@@ -161,8 +161,9 @@ nlohmann::json Trainer::iterate() {
   }
   const torch::Tensor index = torch::tensor(keep, torch::kLong);
   SampleBatch batch;
+  const torch::Tensor all_values = learner_->values(critic_in);
   for (int h = 0; h < heads; ++h) {
-    const torch::Tensor v = learner_->values(h, critic_in).contiguous();
+    const torch::Tensor v = all_values[h].contiguous();
     std::copy(v.data_ptr<float>(), v.data_ptr<float>() + v.numel(), values.begin());
     const double gamma = critics[h].global_discount ? settings_.learn.gamma_global : settings_.learn.gamma;
     compute_gae(buf.rewards(critics[h].reward), values, buf.done, used, a, gamma, settings_.learn.lambda, advantages,
@@ -173,8 +174,8 @@ nlohmann::json Trainer::iterate() {
     batch.advantages.push_back(gather(advantages));
     batch.returns.push_back(gather(returns));
     batch.old_values.push_back(v.slice(0, 0, static_cast<long>(used) * a).index_select(0, index).clone());
-    batch.critic_inputs.push_back(critic_in.slice(0, 0, static_cast<long>(used) * a).index_select(0, index));
   }
+  batch.critic_input = critic_in.slice(0, 0, static_cast<long>(used) * a).index_select(0, index);
   batch.observations = torch::from_blob(buf.observations.data(), {static_cast<long>(used) * a, buf.obs})
                            .index_select(0, index)
                            .clone();
