@@ -47,6 +47,7 @@ void train_iteration(benchmark::State& state, const std::string& algo, const std
 void update(benchmark::State& state) {
   const RunSettings s = r2t12("appo", static_cast<int>(state.range(0)));
   configure_threads(s.learn.torch_threads, static_cast<int>(state.range(1)));
+  retain_freed_memory();
   auto method = make_method(s.learn, 12);
   const int obs = 77;
   PpoLearner learner(s.learn, *method, obs, obs);

@@ -1,10 +1,14 @@
 #include "learn/trainer.hpp"
 
 #include <dlfcn.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 
 #include "core/progress.hpp"
@@ -22,6 +26,15 @@ namespace {
 constexpr int kAct = Env::kActionSize;
 
 }  // namespace
+
+void retain_freed_memory() {
+#ifdef __GLIBC__
+  // A fixed threshold turns off glibc's adaptive one, which grows only up to the largest
+  // block freed so far; 32 MiB is its largest setting. Trimming the heap's top never pays.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
+#endif
+}
 
 void configure_threads(int torch_threads, int blas_threads) {
   using SetThreads = void (*)(int);
@@ -68,6 +81,7 @@ Trainer::Trainer(const RunSettings& settings, std::uint64_t seed, std::string di
   validate(settings_.env);
   validate(settings_.learn);
   configure_threads(settings_.learn.torch_threads);
+  retain_freed_memory();
   torch::manual_seed(seed);
   task_ = std::make_shared<const Task>(make_task(settings_.env.task, settings_.env.world.radius));
   method_ = make_method(settings_.learn, task_->size());

@@ -86,4 +86,11 @@ class Trainer {
 /// docs/benchmarks.md measures why.
 void configure_threads(int torch_threads, int blas_threads = 1);
 
+/// Keeps memory the process frees in its heap for reuse rather than returning it to the
+/// kernel (glibc; elsewhere nothing). An update frees and reallocates batch-sized tensors
+/// every minibatch, and faulting their pages in again each time cost APPO a quarter of its
+/// iteration on the machines of docs/benchmarks.md. Training calls it; the heap then stays
+/// at its peak size.
+void retain_freed_memory();
+
 }  // namespace ffr
