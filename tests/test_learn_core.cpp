@@ -169,6 +169,45 @@ TEST(MetaStep, DrivesAlphaPastHalfWhereHelpingPaysAndBelowMinusHalfWhereItHurts)
   EXPECT_LT(alpha[1].item<double>(), -0.5);
 }
 
+TEST(MetaStep, MeanWeightIsTheNewObjectivesGradientDottedWithTheOldScore) {
+  // One minibatch of the whole batch: the mean of the per-sample weights s_t must be
+  // <-grad L_new(theta_{k+1}), grad mean log pi_old>, here computed by plain autograd.
+  LearnSettings s;
+  s.algo = "appo";
+  s.hidden = 16;
+  s.epochs = 1;
+  s.meta_epochs = 1;
+  SampleBatch b = constructed_batch(512, 6);
+  s.minibatch = static_cast<int>(b.size());
+  auto method = make_method(s, 2);
+  torch::manual_seed(1);
+  const int obs = static_cast<int>(b.observations.size(1));
+  PpoLearner learner(s, *method, obs, obs);
+  Actor before(obs, s.hidden, s.layers, std::vector<double>{s.log_std_init, s.log_std_init, s.link_log_std_init});
+  {
+    torch::NoGradGuard no_grad;
+    const auto from = learner.actor()->parameters();
+    auto to = before->parameters();
+    for (std::size_t k = 0; k < from.size(); ++k) to[k].copy_(from[k]);
+    b.log_probs = gaussian_log_prob(before->mean(b.observations), before->log_std(), b.raw_actions);
+  }
+  Rng rng(5);
+  const double weight = learner.update(b, rng)["meta_weight"].get<double>();
+
+  Actor& after = learner.actor();
+  const torch::Tensor l_new = clipped_surrogate_loss(gaussian_log_prob(after->mean(b.observations), after->log_std(),
+                                                                       b.raw_actions),
+                                                     b.log_probs, standardize(b.advantages[2]).values, s.clip);
+  const auto g_new = torch::autograd::grad({l_new}, after->parameters());
+  const torch::Tensor old_mean_log_prob =
+      gaussian_log_prob(before->mean(b.observations), before->log_std(), b.raw_actions).mean();
+  const auto g_old = torch::autograd::grad({old_mean_log_prob}, before->parameters());
+  double expected = 0;
+  for (std::size_t k = 0; k < g_new.size(); ++k) expected -= (g_new[k] * g_old[k]).sum().item<double>();
+  ASSERT_NE(expected, 0.0);
+  EXPECT_NEAR(weight, expected, 1e-4 * std::abs(expected));
+}
+
 TEST(MetaStep, EstimatorsAgreeInSignWithHomogeneousAlpha) {
   // One alpha shared by every sample and a constant A^MF: the per-sample estimator's
   // sum_t s_t A^MF equals the factorised n mean(s) A^MF, so the double-backward weights
