@@ -1,6 +1,7 @@
 #include "analysis/compare.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -188,7 +189,8 @@ std::string compare_markdown(const std::vector<CompareRow>& rows) {
 
 std::string compare_csv(const std::vector<CompareRow>& rows) {
   std::ostringstream out;
-  out << "task,method,MC,MC_sem,AT,AT_sem,CR,CR_sem,episodes,seeds,coordination,planning_cpu_seconds,makespan,solved\n";
+  out << "task,method,MC,MC_sem,AT,AT_sem,CR,CR_sem,episodes,seeds,coordination,planning_cpu_seconds,makespan,solved,"
+         "MC_seed_sem,CR_seed_sem\n";
   for (const CompareRow& r : rows) {
     const MetricsSummary& s = r.summary;
     out << r.task << ',' << r.method << ',' << csv_pair(s.congruence) << ',' << csv_pair(s.average_time) << ','
@@ -197,6 +199,9 @@ std::string compare_csv(const std::vector<CompareRow>& rows) {
     out << ',';
     if (r.planner) out << r.planner->planning_cpu_seconds << ',' << r.planner->makespan << ',' << r.planner->solved;
     else out << ",,";
+    out << ',';
+    if (!std::isnan(s.congruence_seed_sem)) out << s.congruence_seed_sem << ',' << s.conflict_rate_seed_sem;
+    else out << ',';
     out << '\n';
   }
   return out.str();

@@ -280,13 +280,22 @@ MetricsSummary Experiment::evaluate_policies(const std::vector<std::string>& pol
                                              const TestEpisodes& test, const std::string& label,
                                              const EpisodeVariant& variant) {
   std::vector<EpisodeMetrics> episodes;
+  std::vector<double> seed_congruence, seed_conflict_rate;
   for (const std::string& dir : policies) {
     const std::string name = fs::path(dir).filename().string() + "-" + label;
     const auto m = evaluate_policy(dir, env, test, (fs::path(out_) / "evaluations" / (file_stem(name) + ".json")).string(),
                                    variant);
+    const MetricsSummary own = summarize(m, 1);
+    seed_congruence.push_back(own.congruence.mean);
+    seed_conflict_rate.push_back(own.conflict_rate.mean);
     episodes.insert(episodes.end(), m.begin(), m.end());
   }
-  return summarize(episodes, static_cast<int>(policies.size()));
+  MetricsSummary s = summarize(episodes, static_cast<int>(policies.size()));
+  if (policies.size() > 1) {
+    s.congruence_seed_sem = mean_sem(seed_congruence).sem;
+    s.conflict_rate_seed_sem = mean_sem(seed_conflict_rate).sem;
+  }
+  return s;
 }
 
 PlannerEvaluation Experiment::evaluate_planner(const PlannerReference& planner, const EnvSettings& env,

@@ -1,5 +1,6 @@
 #include "env/rollout.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 
@@ -34,9 +35,14 @@ MetricsSummary summarize(const std::vector<EpisodeMetrics>& episodes, int seeds)
 }
 
 nlohmann::json summary_to_json(const MetricsSummary& s) {
-  return {{"MC", mean_sem_json(s.congruence)}, {"AT", mean_sem_json(s.average_time)},
+  nlohmann::json j = {{"MC", mean_sem_json(s.congruence)}, {"AT", mean_sem_json(s.average_time)},
           {"CR", mean_sem_json(s.conflict_rate)}, {"steps", mean_sem_json(s.steps)},
           {"episodes", s.episodes}, {"seeds", s.seeds}};
+  if (!std::isnan(s.congruence_seed_sem)) {
+    j["MC_seed_sem"] = s.congruence_seed_sem;
+    j["CR_seed_sem"] = s.conflict_rate_seed_sem;
+  }
+  return j;
 }
 
 std::string summary_table(const MetricsSummary& s) {

@@ -3,6 +3,7 @@
 // rollout plays episode_seed(seed, 0, e), so any single episode can be re-run alone, and
 // the metrics are pooled as mean ± SEM.
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -21,6 +22,12 @@ struct MetricsSummary {
   MeanSem congruence, average_time, conflict_rate, steps;
   int episodes = 0;
   int seeds = 0;
+  /// Where the summary pools the episodes of several trained policies: the SEM of the
+  /// policies' own mean MC and CR (one value per training seed), NaN otherwise. A policy's
+  /// episodes share its training run, so the episode SEM above understates how much a
+  /// mean would move with other seeds; compare methods with these.
+  double congruence_seed_sem = std::numeric_limits<double>::quiet_NaN();
+  double conflict_rate_seed_sem = std::numeric_limits<double>::quiet_NaN();
 };
 MetricsSummary summarize(const std::vector<EpisodeMetrics>& episodes, int seeds);
 nlohmann::json summary_to_json(const MetricsSummary& s);
