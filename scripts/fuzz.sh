@@ -42,11 +42,18 @@ for target in "${targets[@]}"; do
   mkdir -p "$build/corpus/$target" "$build/findings/$target"
   # The checkpoint and dataset readers fork a child and read each input twice, and a
   # malformed size makes them allocate up to their budget: seconds on a loaded machine.
-  case "$target" in checkpoint | dataset) timeout=60 ;; *) timeout=10 ;; esac
+  # They fork, and with libFuzzer's RSS thread running the forked reader sometimes never
+  # finished (3 of 36 starts on the empty input; 0 of 10 without the thread): most likely
+  # the thread held a sanitizer allocator lock at the fork. So no RSS thread for them;
+  # malloc_limit_mb caps the parent's allocations instead, and RLIMIT_DATA the child's.
+  case "$target" in
+    checkpoint | dataset) timeout=60 memory="-rss_limit_mb=0 -malloc_limit_mb=4096" ;;
+    *) timeout=10 memory="-rss_limit_mb=4096" ;;
+  esac
   echo "fuzz: $target for $seconds s"
   # libtorch and fontconfig keep process-wide allocations until exit; nothing of ours.
   LSAN_OPTIONS="suppressions=$root/tests/lsan.supp" \
-    "$build/tests/fuzz/fuzz_$target" -max_total_time="$seconds" -runs="${FUZZ_RUNS:--1}" -seed="${FUZZ_SEED:-1}" -timeout="$timeout" -rss_limit_mb=4096 \
+    "$build/tests/fuzz/fuzz_$target" -max_total_time="$seconds" -runs="${FUZZ_RUNS:--1}" -seed="${FUZZ_SEED:-1}" -timeout="$timeout" $memory \
     -print_final_stats=1 -artifact_prefix="$build/findings/$target/" \
     "$build/corpus/$target" "$root/tests/fuzz/corpus/$target" 2>"$build/findings/$target.log" ||
     { tail -40 "$build/findings/$target.log" >&2; echo "fuzz: $target FOUND A CRASH (see $build/findings/$target/)" >&2; exit 1; }
