@@ -43,7 +43,7 @@ for target in "${targets[@]}"; do
   # The checkpoint and dataset readers fork a child and read each input twice, and a
   # malformed size makes them allocate up to their budget: seconds on a loaded machine.
   # They fork, and with libFuzzer's RSS thread running the forked reader sometimes never
-  # finished (3 of 36 starts on the empty input; 0 of 10 without the thread): most likely
+  # finished (4 of 30 starts with the empty input first; 0 of 14 without the thread): most likely
   # the thread held a sanitizer allocator lock at the fork. So no RSS thread for them;
   # malloc_limit_mb caps the parent's allocations instead, and RLIMIT_DATA the child's.
   case "$target" in
