@@ -8,7 +8,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <sstream>
+#include <utility>
 
 #include "analysis/compare.hpp"
 #include "analysis/experiment.hpp"
@@ -64,22 +66,43 @@ std::vector<std::string> lines_of(const std::string& text) {
 
 /// Every row has as many fields as the header, and every field after the first `text`
 /// ones is a finite number.
+/// The fields of a CSV line, trailing empty ones included.
+std::vector<std::string> fields_of(const std::string& line) {
+  std::vector<std::string> fields;
+  std::size_t start = 0;
+  for (std::size_t comma; (comma = line.find(',', start)) != std::string::npos; start = comma + 1) {
+    fields.push_back(line.substr(start, comma - start));
+  }
+  fields.push_back(line.substr(start));
+  return fields;
+}
+
+/// Every row has the header's columns: the first `text` free text, the rest finite numbers,
+/// except that the seed SEMs (where the header ends in them) are both empty in a row that
+/// pools no trained seeds.
 void expect_complete_csv(const std::string& csv, const std::string& header, std::size_t rows, int text = 0) {
   const std::vector<std::string> lines = lines_of(csv);
   ASSERT_EQ(lines.size(), rows + 1) << csv;
   EXPECT_EQ(lines[0], header);
-  const auto columns = static_cast<std::size_t>(std::count(header.begin(), header.end(), ',') + 1);
+  const std::size_t columns = fields_of(header).size();
+  const bool has_seed_sems = header.ends_with(",MC_seed_sem,CR_seed_sem");
   for (std::size_t r = 1; r < lines.size(); ++r) {
-    std::istringstream fields(lines[r]);
-    std::size_t n = 0;
-    for (std::string field; std::getline(fields, field, ','); ++n) {
-      if (static_cast<int>(n) < text) continue;
+    const std::vector<std::string> fields = fields_of(lines[r]);
+    ASSERT_EQ(fields.size(), columns) << lines[r];
+    const bool no_seed_sem = has_seed_sems && fields[columns - 2].empty() && fields[columns - 1].empty();
+    for (std::size_t n = static_cast<std::size_t>(text); n < (no_seed_sem ? columns - 2 : columns); ++n) {
       char* end = nullptr;
-      const double value = std::strtod(field.c_str(), &end);
-      EXPECT_TRUE(end != field.c_str() && *end == '\0' && std::isfinite(value)) << "row " << r << ": " << lines[r];
+      const double value = std::strtod(fields[n].c_str(), &end);
+      EXPECT_TRUE(end != fields[n].c_str() && *end == '\0' && std::isfinite(value)) << "row " << r << ": " << lines[r];
     }
-    EXPECT_EQ(n, columns) << lines[r];
   }
+}
+
+/// The seed-SEM columns of CSV row `row`, or nullopt where they are empty.
+std::optional<std::pair<double, double>> seed_sems_of(const std::string& csv, std::size_t row) {
+  const std::vector<std::string> fields = fields_of(lines_of(csv)[row]);
+  if (fields[fields.size() - 2].empty()) return std::nullopt;
+  return std::pair{std::stod(fields[fields.size() - 2]), std::stod(fields[fields.size() - 1])};
 }
 
 void expect_plot(const fs::path& stem) {
@@ -92,7 +115,8 @@ void expect_plot(const fs::path& stem) {
   }
 }
 
-const std::string kSweepHeader = "policy,alpha,abs_alpha,seeds,episodes,MC,MC_sem,AT,AT_sem,CR,CR_sem";
+const std::string kSweepHeader =
+    "policy,alpha,abs_alpha,seeds,episodes,MC,MC_sem,AT,AT_sem,CR,CR_sem,MC_seed_sem,CR_seed_sem";
 
 SweepOptions tiny_sweep(const fs::path& out, std::vector<double> alphas) {
   SweepOptions o;
@@ -147,6 +171,24 @@ TEST(SweepAlpha, WritesCsvAndPlotWithReferencesThenReusesEverything) {
   EXPECT_TRUE(lines_of(csv)[3].starts_with("appo,"));
   EXPECT_TRUE(lines_of(csv)[4].starts_with("greedy,,,1,3,"));
   EXPECT_TRUE(lines_of(csv)[5].starts_with("planner rrtstar,,,1,1,"));
+  // Over two seeds the SEM of the per-seed means is half their difference.
+  double seed_mc[2], seed_cr[2];
+  for (int seed = 1; seed <= 2; ++seed) {
+    const fs::path run = out / "runs" / ("fixed-alpha-1-r2t-s" + std::to_string(seed));
+    const nlohmann::json episodes = read_json((run / "evaluation.json").string())["result"];
+    ASSERT_EQ(episodes.size(), 3u);
+    seed_mc[seed - 1] = seed_cr[seed - 1] = 0;
+    for (const auto& e : episodes) {
+      seed_mc[seed - 1] += e["congruence"].get<double>() / 3;
+      seed_cr[seed - 1] += e["conflict_rate"].get<double>() / 3;
+    }
+  }
+  const auto alpha_minus_one = seed_sems_of(csv, 1);
+  ASSERT_TRUE(alpha_minus_one.has_value()) << "two trained seeds pooled";
+  EXPECT_NEAR(alpha_minus_one->first, std::abs(seed_mc[0] - seed_mc[1]) / 2, 1e-4);
+  EXPECT_NEAR(alpha_minus_one->second, std::abs(seed_cr[0] - seed_cr[1]) / 2, 1e-4);
+  EXPECT_TRUE(seed_sems_of(csv, 3).has_value()) << "learned APPO, two seeds";
+  EXPECT_FALSE(seed_sems_of(csv, 4).has_value()) << "greedy has no training seeds";
   const nlohmann::json manifest = read_json((out / "manifest.json").string());
   EXPECT_EQ(manifest["analysis"], "sweep-alpha");
   EXPECT_EQ(manifest["runs"].size(), 6u);
@@ -388,7 +430,9 @@ TEST(Generalize, TestsOnOtherTasksBesideTheOnTaskResult) {
   EXPECT_EQ(r.rows[1].task, "r2a");
   EXPECT_EQ(r.rows[1].summary.episodes, 2);
   expect_complete_csv(read_file(o.out + "/generalize.csv"),
-                      "train_task,test_task,on_task,controller,MC,MC_sem,AT,AT_sem,CR,CR_sem,episodes,seeds", 2, 4);
+                      "train_task,test_task,on_task,controller,MC,MC_sem,AT,AT_sem,CR,CR_sem,episodes,seeds,"
+                      "MC_seed_sem,CR_seed_sem",
+                      2, 4);
   expect_plot(fs::path(o.out) / "generalize");
 }
 
@@ -451,7 +495,8 @@ TEST(Termination, FixedStepsAndTheDistributedPoint) {
   EXPECT_EQ(r.rows[3].termination, "distributed");
   EXPECT_LE(r.rows[3].summary.steps.mean, o.env.episode.t_max);
   expect_complete_csv(read_file(o.out + "/termination.csv"),
-                      "termination,steps,steps_sem,MC,MC_sem,AT,AT_sem,CR,CR_sem,episodes,seeds", 4, 1);
+                      "termination,steps,steps_sem,MC,MC_sem,AT,AT_sem,CR,CR_sem,episodes,seeds,MC_seed_sem,CR_seed_sem",
+                      4, 1);
   const TerminationResult again = run_termination(o, never, false);
   EXPECT_EQ(again.work.evaluated, 0);
   EXPECT_EQ(again.work.evaluations_reused, 4);
@@ -494,7 +539,8 @@ TEST(Scale, OtherModuleCountsAndMidEpisodeChangesWithThePlannerReplanning) {
   EXPECT_GT(r.rows[3].summary.congruence.mean, 50) << "the planner plans again after a failure";
   EXPECT_GT(r.rows[5].summary.congruence.mean, 50) << "and after modules join";
   expect_complete_csv(read_file(o.out + "/scale.csv"),
-                      "modules,scenario,controller,MC,MC_sem,AT,AT_sem,CR,CR_sem,episodes,seeds", 12, 3);
+                      "modules,scenario,controller,MC,MC_sem,AT,AT_sem,CR,CR_sem,episodes,seeds,MC_seed_sem,CR_seed_sem",
+                      12, 3);
   const ScaleResult again = run_scale(o, never, false);
   EXPECT_EQ(again.work.evaluated, 0);
   EXPECT_EQ(again.work.evaluations_reused, 12);

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
 #include <numeric>
 #include <vector>
@@ -10,6 +11,7 @@
 #include "env/graph.hpp"
 #include "env/metrics.hpp"
 #include "env/record.hpp"
+#include "env/rollout.hpp"
 #include "env/shapes.hpp"
 #include "env/task.hpp"
 
@@ -280,6 +282,32 @@ TEST(MeanSem, HandValues) {
   EXPECT_EQ(none.n, 0);
   EXPECT_EQ(none.mean, 0.0);
   EXPECT_EQ(none.sem, 0.0);
+}
+
+EpisodeMetrics episode(double congruence, double conflict_rate) {
+  EpisodeMetrics m;
+  m.congruence = congruence;
+  m.conflict_rate = conflict_rate;
+  return m;
+}
+
+TEST(SummarizeSeeds, PoolsEpisodesAndTakesTheSemOfThePerSeedMeans) {
+  // Seed means: MC 20, 40, 60 and CR 10, 10, 40.
+  const std::vector<std::vector<EpisodeMetrics>> per_seed{
+      {episode(10, 0), episode(30, 20)}, {episode(40, 10)}, {episode(50, 30), episode(60, 40), episode(70, 50)}};
+  const MetricsSummary s = summarize_seeds(per_seed);
+  EXPECT_EQ(s.seeds, 3);
+  EXPECT_EQ(s.episodes, 6);
+  EXPECT_DOUBLE_EQ(s.congruence.mean, 260.0 / 6.0) << "episodes pooled, not seed means averaged";
+  // MC: s^2 = (400 + 0 + 400) / 2 = 400, SEM = 20 / sqrt(3). CR: mean 20, s^2 = (100 + 100 + 400) / 2.
+  EXPECT_DOUBLE_EQ(s.congruence_seed_sem, 20.0 / std::sqrt(3.0));
+  EXPECT_DOUBLE_EQ(s.conflict_rate_seed_sem, std::sqrt(300.0) / std::sqrt(3.0));
+
+  const MetricsSummary one = summarize_seeds({per_seed[2]});
+  EXPECT_EQ(one.seeds, 1);
+  EXPECT_DOUBLE_EQ(one.congruence.mean, 60.0);
+  EXPECT_TRUE(std::isnan(one.congruence_seed_sem)) << "one policy has no seed SEM";
+  EXPECT_TRUE(std::isnan(one.conflict_rate_seed_sem));
 }
 
 }  // namespace

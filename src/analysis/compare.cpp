@@ -199,10 +199,7 @@ std::string compare_csv(const std::vector<CompareRow>& rows) {
     out << ',';
     if (r.planner) out << r.planner->planning_cpu_seconds << ',' << r.planner->makespan << ',' << r.planner->solved;
     else out << ",,";
-    out << ',';
-    if (!std::isnan(s.congruence_seed_sem)) out << s.congruence_seed_sem << ',' << s.conflict_rate_seed_sem;
-    else out << ',';
-    out << '\n';
+    out << ',' << csv_seed_sems(s) << '\n';
   }
   return out.str();
 }

@@ -279,23 +279,13 @@ std::vector<EpisodeMetrics> Experiment::evaluate_policy(const std::string& polic
 MetricsSummary Experiment::evaluate_policies(const std::vector<std::string>& policies, const EnvSettings& env,
                                              const TestEpisodes& test, const std::string& label,
                                              const EpisodeVariant& variant) {
-  std::vector<EpisodeMetrics> episodes;
-  std::vector<double> seed_congruence, seed_conflict_rate;
+  std::vector<std::vector<EpisodeMetrics>> per_seed;
   for (const std::string& dir : policies) {
     const std::string name = fs::path(dir).filename().string() + "-" + label;
-    const auto m = evaluate_policy(dir, env, test, (fs::path(out_) / "evaluations" / (file_stem(name) + ".json")).string(),
-                                   variant);
-    const MetricsSummary own = summarize(m, 1);
-    seed_congruence.push_back(own.congruence.mean);
-    seed_conflict_rate.push_back(own.conflict_rate.mean);
-    episodes.insert(episodes.end(), m.begin(), m.end());
+    per_seed.push_back(evaluate_policy(
+        dir, env, test, (fs::path(out_) / "evaluations" / (file_stem(name) + ".json")).string(), variant));
   }
-  MetricsSummary s = summarize(episodes, static_cast<int>(policies.size()));
-  if (policies.size() > 1) {
-    s.congruence_seed_sem = mean_sem(seed_congruence).sem;
-    s.conflict_rate_seed_sem = mean_sem(seed_conflict_rate).sem;
-  }
-  return s;
+  return summarize_seeds(per_seed);
 }
 
 PlannerEvaluation Experiment::evaluate_planner(const PlannerReference& planner, const EnvSettings& env,
@@ -497,6 +487,13 @@ void report_outcome(const AnalysisOutcome& outcome, const std::string& out, cons
 std::string csv_pair(const MeanSem& m) {
   std::ostringstream out;
   out << m.mean << ',' << m.sem;
+  return out.str();
+}
+
+std::string csv_seed_sems(const MetricsSummary& s) {
+  if (std::isnan(s.congruence_seed_sem)) return ",";
+  std::ostringstream out;
+  out << s.congruence_seed_sem << ',' << s.conflict_rate_seed_sem;
   return out.str();
 }
 

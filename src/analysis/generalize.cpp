@@ -108,12 +108,13 @@ GeneralizeResult run_generalize(const GeneralizeOptions& o, const std::atomic<bo
 
 std::string generalize_csv(const std::string& train_task, const std::vector<GeneralizeRow>& rows) {
   std::ostringstream out;
-  out << "train_task,test_task,on_task,controller,MC,MC_sem,AT,AT_sem,CR,CR_sem,episodes,seeds\n";
+  out << "train_task,test_task,on_task,controller,MC,MC_sem,AT,AT_sem,CR,CR_sem,episodes,seeds,"
+         "MC_seed_sem,CR_seed_sem\n";
   for (const GeneralizeRow& r : rows) {
     const MetricsSummary& s = r.summary;
     out << train_task << ',' << r.task << ',' << (r.on_task ? 1 : 0) << ',' << r.controller << ','
         << csv_pair(s.congruence) << ',' << csv_pair(s.average_time) << ',' << csv_pair(s.conflict_rate) << ','
-        << s.episodes << ',' << s.seeds << '\n';
+        << s.episodes << ',' << s.seeds << ',' << csv_seed_sems(s) << '\n';
   }
   return out.str();
 }

@@ -89,14 +89,14 @@ SweepResult run_sweep_alpha(const SweepOptions& o, const std::atomic<bool>& stop
   }
   // Runs [first, first + seeds) pooled; false when stopped.
   const auto pooled = [&](std::size_t first, MetricsSummary& summary, std::vector<std::string>& dirs) {
-    std::vector<EpisodeMetrics> episodes;
+    std::vector<std::vector<EpisodeMetrics>> per_seed;
     for (std::size_t k = first; k < first + o.seeds.size(); ++k) {
-      const auto m = train_and_test(k);
+      auto m = train_and_test(k);
       if (!m) return false;
-      episodes.insert(episodes.end(), m->begin(), m->end());
+      per_seed.push_back(std::move(*m));
       dirs.push_back(run_at(k).dir);
     }
-    summary = summarize(episodes, static_cast<int>(o.seeds.size()));
+    summary = summarize_seeds(per_seed);
     return true;
   };
   // Every run in grid order; false when stopped.
@@ -148,11 +148,12 @@ SweepResult run_sweep_alpha(const SweepOptions& o, const std::atomic<bool>& stop
 
 std::string sweep_csv(const SweepResult& result) {
   std::ostringstream out;
-  out << "policy,alpha,abs_alpha,seeds,episodes,MC,MC_sem,AT,AT_sem,CR,CR_sem\n";
+  out << "policy,alpha,abs_alpha,seeds,episodes,MC,MC_sem,AT,AT_sem,CR,CR_sem,MC_seed_sem,CR_seed_sem\n";
   const auto row = [&](const std::string& policy, const std::string& alpha, const std::string& abs_alpha,
                        const MetricsSummary& s) {
     out << policy << ',' << alpha << ',' << abs_alpha << ',' << s.seeds << ',' << s.episodes << ','
-        << csv_pair(s.congruence) << ',' << csv_pair(s.average_time) << ',' << csv_pair(s.conflict_rate) << '\n';
+        << csv_pair(s.congruence) << ',' << csv_pair(s.average_time) << ',' << csv_pair(s.conflict_rate) << ','
+        << csv_seed_sems(s) << '\n';
   };
   const auto number = [](const std::optional<double>& x) {
     if (!x) return std::string();

@@ -34,6 +34,22 @@ MetricsSummary summarize(const std::vector<EpisodeMetrics>& episodes, int seeds)
   return s;
 }
 
+MetricsSummary summarize_seeds(const std::vector<std::vector<EpisodeMetrics>>& per_seed) {
+  std::vector<EpisodeMetrics> episodes;
+  std::vector<double> seed_congruence, seed_conflict_rate;
+  for (const std::vector<EpisodeMetrics>& own : per_seed) {
+    seed_congruence.push_back(field_mean_sem(own, &EpisodeMetrics::congruence).mean);
+    seed_conflict_rate.push_back(field_mean_sem(own, &EpisodeMetrics::conflict_rate).mean);
+    episodes.insert(episodes.end(), own.begin(), own.end());
+  }
+  MetricsSummary s = summarize(episodes, static_cast<int>(per_seed.size()));
+  if (per_seed.size() > 1) {
+    s.congruence_seed_sem = mean_sem(seed_congruence).sem;
+    s.conflict_rate_seed_sem = mean_sem(seed_conflict_rate).sem;
+  }
+  return s;
+}
+
 nlohmann::json summary_to_json(const MetricsSummary& s) {
   nlohmann::json j = {{"MC", mean_sem_json(s.congruence)}, {"AT", mean_sem_json(s.average_time)},
           {"CR", mean_sem_json(s.conflict_rate)}, {"steps", mean_sem_json(s.steps)},

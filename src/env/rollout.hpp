@@ -30,6 +30,9 @@ struct MetricsSummary {
   double conflict_rate_seed_sem = std::numeric_limits<double>::quiet_NaN();
 };
 MetricsSummary summarize(const std::vector<EpisodeMetrics>& episodes, int seeds);
+/// The episodes of several trained policies (one list per training seed) pooled, with the
+/// seed SEMs filled when there is more than one policy.
+MetricsSummary summarize_seeds(const std::vector<std::vector<EpisodeMetrics>>& per_seed);
 nlohmann::json summary_to_json(const MetricsSummary& s);
 /// A small fixed-width table of MC, AT and CR as mean +- SEM.
 std::string summary_table(const MetricsSummary& s);
