@@ -1,4 +1,5 @@
 file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(ffr ${app_sources})
 target_link_libraries(ffr PRIVATE ffr_analysis CLI11::CLI11)
+add_dependencies(ffr ffr_build_info)
 ffr_project_target(ffr)

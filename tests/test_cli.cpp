@@ -110,6 +110,20 @@ TEST_F(Cli, UnwritableOutputPath) {
   expect_error(ffr("rollout --episodes 1 --out " + file + "/run"), "plain_file");
 }
 
+// The commit is read when the binary is built, not when CMake last configured: otherwise
+// every result of an incremental build after a new commit names the old one.
+TEST_F(Cli, SettingsNameTheCommitTheBinaryWasBuiltFrom) {
+  const Outcome head = ffr::test::shell("git -C " + std::string(FFR_SOURCE_DIR) + " describe --always --abbrev=12");
+  if (head.status != 0) GTEST_SKIP() << "the source tree is not a git checkout";
+  const std::string commit = head.output.substr(0, head.output.find('\n'));
+  const fs::path out = dir_ / "run";
+  ASSERT_EQ(ffr("rollout --task r2t --controller greedy --episodes 1 --out " + out.string()).status, 0);
+  const auto settings = nlohmann::json::parse(std::ifstream(out / "settings.json"));
+  const std::string git = settings["versions"]["git"];
+  EXPECT_EQ(git.substr(0, commit.size()), commit) << "rebuild: the binary was built from another commit";
+  EXPECT_THAT(ffr("--version").output, HasSubstr(commit));
+}
+
 TEST_F(Cli, RolloutWritesSettingsMetricsAndEpisodes) {
   const fs::path out = dir_ / "run";
   const Outcome o = ffr("rollout --task r2t --controller greedy --episodes 2 --seed 3 --out " + out.string());
