@@ -8,8 +8,11 @@
 #
 #   scripts/study.sh [PRESET ...]              (default: every preset in data/configs/)
 #   TASKS="r2t r2phi" MODULES=12 SEEDS=3 RANKS=2 scripts/study.sh impact paper
+#   SEEDS=8 ALPHAS=0,0.5,1 LEARNED=0 TAG=seeds8 scripts/study.sh bounce
 #
-# Extra `ffr sweep-alpha` arguments can be given in SWEEP_ARGS.
+# LEARNED=0 leaves out the learned APPO row; TAG names a cell <preset>-<task>-n<N>-<TAG>, so
+# a larger grid does not overwrite the committed one. Extra `ffr sweep-alpha` arguments can
+# be given in SWEEP_ARGS.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -20,6 +23,8 @@ modules=${MODULES:-12}
 seeds=${SEEDS:-3}
 ranks=${RANKS:-2}
 alphas=${ALPHAS:--1,-0.5,0,0.5,1}
+learned=${LEARNED:-1}
+tag=${TAG:+-$TAG}
 read -r -a sweep_args <<<"${SWEEP_ARGS:-}"
 
 presets=("$@")
@@ -36,15 +41,17 @@ for preset in "${presets[@]}"; do
 done
 
 source scripts/mpi_launch.sh "$ranks"
+learned_arg=()
+[[ $learned == 0 ]] || learned_arg=(--learned)
 
 mkdir -p docs/data/study
 for preset in "${presets[@]}"; do
   for task in $tasks; do
-    cell="$preset-$task-n$modules"
+    cell="$preset-$task-n$modules$tag"
     start=$(date +%s)
     # One environment thread per run: the ranks already keep the cores busy.
     "${launch[@]}" "$ffr" sweep-alpha --config "data/configs/$preset.json" --task "$task" --modules "$modules" \
-      --alphas "$alphas" --seeds "$seeds" --learned --set learn.env_threads=1 --out "$out/$cell" "${sweep_args[@]}"
+      --alphas "$alphas" --seeds "$seeds" "${learned_arg[@]}" --set learn.env_threads=1 --out "$out/$cell" "${sweep_args[@]}"
     cp "$out/$cell/sweep.csv" "docs/data/study/$cell.csv"
     python3 scripts/study_runs.py "$out/$cell" > "docs/data/study/$cell-runs.csv"
     echo "study: $cell done in $(( $(date +%s) - start )) s -> docs/data/study/$cell.csv"
