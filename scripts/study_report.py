@@ -4,7 +4,10 @@
 Reads the sweep CSVs that scripts/study.sh copies to docs/data/study/ and prints, per cell
 (preset, task, N), the grid with its references and the two criteria fixed before the grid
 ran: the issue's (two alphas differ by more than 2 SEM in MC or CR) and the dilemma's (the
-better of alpha = 0.5 and 1 beats alpha = 0 by more than 2 SEM in MC, or in CR).
+better of alpha = 0.5 and 1 beats alpha = 0 by more than 2 SEM in MC, or in CR). The
+dilemma criterion is given in episode SEMs, as fixed before the grid, and in seed SEMs (the
+SEM of the per-seed means): a sweep CSV's MC_seed_sem and CR_seed_sem columns, or, for
+sweeps written before those columns, the seeds' rows of the cell's <cell>-runs.csv beside it.
 
     scripts/study_report.py [CSV ...]            (default: docs/data/study/*.csv)
     scripts/study_report.py --summary [CSV ...]  one table, MC / CR of every cell side by side
@@ -13,6 +16,8 @@ import csv
 import glob
 import itertools
 import math
+import os
+import statistics
 import sys
 
 
@@ -25,16 +30,46 @@ def value(row, metric):
     return float(row[metric]), float(row[metric + "_sem"])
 
 
-def separation(a, b, metric):
-    """(b - a) in units of the combined SEM, and the difference itself."""
-    (ma, sa), (mb, sb) = value(a, metric), value(b, metric)
+def separation(a, b, metric, sem_column=None):
+    """(b - a) in units of the combined SEM (the episode SEM unless `sem_column` is named),
+    and the difference itself; None for the first where either row lacks that SEM."""
+    column = sem_column or metric + "_sem"
+    if not a.get(column) or not b.get(column):
+        return None, float(b[metric]) - float(a[metric])
+    (ma, sa), (mb, sb) = (float(a[metric]), float(a[column])), (float(b[metric]), float(b[column]))
     sem = math.hypot(sa, sb)
-    return (mb - ma) / sem if sem > 0 else math.inf * (mb - ma), mb - ma
+    return (mb - ma) / sem if sem > 0 else math.copysign(math.inf, mb - ma), mb - ma
+
+
+def with_seed_sems(path, grid):
+    """The grid's rows with MC_seed_sem and CR_seed_sem filled from the cell's runs CSV where
+    the sweep CSV has none (sample standard deviation of the per-seed means over sqrt(seeds))."""
+    runs_path = path.removesuffix(".csv") + "-runs.csv"
+    if all(r.get("MC_seed_sem") for r in grid) or not os.path.exists(runs_path):
+        return grid
+    per_seed = {}
+    for run in read(runs_path):
+        if run["policy"] == "fixed-alpha":
+            per_seed.setdefault(float(run["alpha"]), []).append(run)
+    filled = []
+    for r in grid:
+        seeds = per_seed.get(float(r["alpha"]), [])
+        r = dict(r)
+        if len(seeds) > 1:
+            for metric in ("MC", "CR"):
+                means = [float(s[metric]) for s in seeds]
+                r[metric + "_seed_sem"] = str(statistics.stdev(means) / math.sqrt(len(means)))
+        filled.append(r)
+    return filled
+
+
+def in_sems(z):
+    return "–" if z is None else f"{z:+.1f}"
 
 
 def cell_report(path):
     rows = read(path)
-    grid = [r for r in rows if r["policy"] == "fixed-alpha"]
+    grid = with_seed_sems(path, [r for r in rows if r["policy"] == "fixed-alpha"])
     by_alpha = {float(r["alpha"]): r for r in grid}
     name = path.rsplit("/", 1)[-1].removesuffix(".csv")
     out = [f"#### {name}", "", "| policy | α | seeds × episodes | MC | AT (s) | CR |", "|---|---|---|---|---|---|"]
@@ -61,7 +96,10 @@ def cell_report(path):
                 continue
             z_mc, d_mc = separation(selfish, by_alpha[alpha], "MC")
             z_cr, d_cr = separation(selfish, by_alpha[alpha], "CR")
-            gains.append(f"α={alpha:g}: MC {d_mc:+.1f} ({z_mc:+.1f} SEM), CR {d_cr:+.1f} ({z_cr:+.1f} SEM)")
+            seed_mc, _ = separation(selfish, by_alpha[alpha], "MC", "MC_seed_sem")
+            seed_cr, _ = separation(selfish, by_alpha[alpha], "CR", "CR_seed_sem")
+            gains.append(f"α={alpha:g}: MC {d_mc:+.1f} ({z_mc:+.1f} SEM; {in_sems(seed_mc)} seed SEM), "
+                         f"CR {d_cr:+.1f} ({z_cr:+.1f} SEM; {in_sems(seed_cr)} seed SEM)")
             verdicts = [text for ok, text in ((z_mc > 2, "MC gains"), (z_cr < -2, "CR falls")) if ok]
             costs = [text for ok, text in ((z_mc < -2, "MC falls"), (z_cr > 2, "CR rises")) if ok]
             if verdicts:

@@ -1,0 +1,43 @@
+"""scripts/study_report.py: the dilemma criterion in episode SEMs and in seed SEMs."""
+
+import os
+import subprocess
+import sys
+
+SOURCE = os.environ.get("FFR_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+SCRIPT = os.path.join(SOURCE, "scripts", "study_report.py")
+SWEEP = "policy,alpha,abs_alpha,seeds,episodes,MC,MC_sem,AT,AT_sem,CR,CR_sem"
+RUNS = "run,policy,alpha,seed,episodes,MC,AT,CR,alpha_final,abs_alpha_final\n"
+
+
+def dilemma_line(cell):
+    out = subprocess.run([sys.executable, SCRIPT, str(cell)], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    return next(line for line in out.stdout.splitlines() if line.startswith("- dilemma criterion"))
+
+
+def test_seed_sems_come_from_the_runs_csv_beside_an_old_sweep(tmp_path):
+    cell = tmp_path / "bounce-r2t-n12.csv"
+    cell.write_text(SWEEP + "\nfixed-alpha,0,0,2,40,85,1,1,0,45,2\nfixed-alpha,0.5,0.5,2,40,95,1,1,0,35,2\n")
+    # Seed SEMs: MC 80, 90 -> 5 and 95, 95 -> 0; CR 50, 40 -> 5 and 30, 40 -> 5.
+    (tmp_path / "bounce-r2t-n12-runs.csv").write_text(
+        RUNS + "a,fixed-alpha,0,1,20,80,1,50,0,0\nb,fixed-alpha,0,2,20,90,1,40,0,0\n"
+        "c,fixed-alpha,0.5,1,20,95,1,30,0.5,0.5\nd,fixed-alpha,0.5,2,20,95,1,40,0.5,0.5\n")
+    line = dilemma_line(cell)
+    # MC +10 over hypot(1, 1) episode SEMs and hypot(5, 0) seed SEMs; CR -10 over hypot(2, 2) and hypot(5, 5).
+    assert "α=0.5: MC +10.0 (+7.1 SEM; +2.0 seed SEM), CR -10.0 (-3.5 SEM; -1.4 seed SEM)" in line
+    assert "**altruism pays** (MC gains, CR falls)" in line
+
+
+def test_a_sweep_with_seed_sem_columns_uses_them(tmp_path):
+    cell = tmp_path / "cell.csv"
+    cell.write_text(SWEEP + ",MC_seed_sem,CR_seed_sem\n"
+                    "fixed-alpha,0,0,8,160,85,1,1,0,45,2,3,4\nfixed-alpha,1,1,8,160,91,1,1,0,40,2,3,4\n")
+    # MC +6 over hypot(3, 3); CR -5 over hypot(4, 4).
+    assert "α=1: MC +6.0 (+4.2 SEM; +1.4 seed SEM), CR -5.0 (-1.8 SEM; -0.9 seed SEM)" in dilemma_line(cell)
+
+
+def test_without_seed_sems_the_seed_column_says_so(tmp_path):
+    cell = tmp_path / "cell.csv"
+    cell.write_text(SWEEP + "\nfixed-alpha,0,0,1,20,85,1,1,0,45,2\nfixed-alpha,1,1,1,20,91,1,1,0,40,2\n")
+    assert "α=1: MC +6.0 (+4.2 SEM; – seed SEM)" in dilemma_line(cell)
