@@ -6,9 +6,19 @@ units of the combined SEM, sqrt(SEM_1^2 + SEM_2^2), once with the episode SEM (M
 CR_sem) and once with the seed SEM (MC_seed_sem, CR_seed_sem; "-" where the table has none).
 
     scripts/compare_report.py TABLE.csv [FIRST SECOND]     (default: ippo1 appo)
+
+With --per-seed it prints, for every task and method of a compare output folder, each
+seed's MC and CR means over its test episodes, read from the folder's
+evaluations/<method>-<task>-s<seed>-compare.json (the runs behind a table's pooled row).
+
+    scripts/compare_report.py --per-seed COMPARE_DIR
 """
 import csv
+import json
 import math
+import os
+import re
+import statistics
 import sys
 
 
@@ -22,7 +32,32 @@ def separation(a, b, metric, sem_column):
     return difference / sem if sem > 0 else math.copysign(math.inf, difference)
 
 
+def per_seed(folder):
+    evaluations = os.path.join(folder, "evaluations")
+    if not os.path.isdir(evaluations):
+        sys.exit(f"error: '{folder}' has no evaluations/ folder (is it an `ffr compare --out` folder?)")
+    cells = {}
+    for name in os.listdir(evaluations):
+        match = re.fullmatch(r"([^-]+)-(.+)-s([0-9]+)-compare\.json", name)
+        if not match:
+            continue
+        with open(os.path.join(evaluations, name)) as f:
+            episodes = json.load(f)["result"]
+        means = tuple(statistics.fmean(e[key] for e in episodes) for key in ("congruence", "conflict_rate"))
+        cells.setdefault((match.group(2), match.group(1)), []).append((int(match.group(3)), *means))
+    if not cells:
+        sys.exit(f"error: no <method>-<task>-s<seed>-compare.json in '{evaluations}'")
+    lines = ["| task | method | seeds | per-seed MC | per-seed CR |", "|---|---|---|---|---|"]
+    for (task, method), seeds in sorted(cells.items()):
+        seeds.sort()
+        lines.append(f"| {task} | {method} | {','.join(str(s[0]) for s in seeds)} | "
+                     + " ".join(f"{s[1]:.1f}" for s in seeds) + " | " + " ".join(f"{s[2]:.1f}" for s in seeds) + " |")
+    print("\n".join(lines))
+
+
 def main(argv):
+    if len(argv) == 3 and argv[1] == "--per-seed":
+        return per_seed(argv[2])
     if len(argv) not in (2, 4):
         sys.exit(__doc__.strip())
     first, second = (argv[2], argv[3]) if len(argv) == 4 else ("ippo1", "appo")
