@@ -8,6 +8,8 @@ better of alpha = 0.5 and 1 beats alpha = 0 by more than 2 SEM in MC, or in CR).
 dilemma criterion is given in episode SEMs, as fixed before the grid, and in seed SEMs (the
 SEM of the per-seed means): a sweep CSV's MC_seed_sem and CR_seed_sem columns, or, for
 sweeps written before those columns, the seeds' rows of the cell's <cell>-runs.csv beside it.
+With that runs CSV it also counts the seeds on which alpha's run beats alpha = 0's run of
+the same seed (same initial networks and episode draws).
 
     scripts/study_report.py [CSV ...]            (default: docs/data/study/*.csv)
     scripts/study_report.py --summary [CSV ...]  one table, MC / CR of every cell side by side
@@ -41,26 +43,43 @@ def separation(a, b, metric, sem_column=None):
     return (mb - ma) / sem if sem > 0 else math.copysign(math.inf, mb - ma), mb - ma
 
 
-def with_seed_sems(path, grid):
-    """The grid's rows with MC_seed_sem and CR_seed_sem filled from the cell's runs CSV where
-    the sweep CSV has none (sample standard deviation of the per-seed means over sqrt(seeds))."""
+def seed_runs(path):
+    """The fixed-alpha training runs of the cell's <cell>-runs.csv, by alpha and seed ({} if
+    there is none)."""
     runs_path = path.removesuffix(".csv") + "-runs.csv"
-    if all(r.get("MC_seed_sem") for r in grid) or not os.path.exists(runs_path):
-        return grid
-    per_seed = {}
-    for run in read(runs_path):
-        if run["policy"] == "fixed-alpha":
-            per_seed.setdefault(float(run["alpha"]), []).append(run)
+    runs = {}
+    if os.path.exists(runs_path):
+        for run in read(runs_path):
+            if run["policy"] == "fixed-alpha":
+                runs.setdefault(float(run["alpha"]), {})[int(run["seed"])] = run
+    return runs
+
+
+def with_seed_sems(grid, runs):
+    """The grid's rows with MC_seed_sem and CR_seed_sem filled from the runs where the sweep
+    CSV has none (sample standard deviation of the per-seed means over sqrt(seeds))."""
     filled = []
     for r in grid:
-        seeds = per_seed.get(float(r["alpha"]), [])
         r = dict(r)
-        if len(seeds) > 1:
+        seeds = list(runs.get(float(r["alpha"]), {}).values())
+        if not r.get("MC_seed_sem") and len(seeds) > 1:
             for metric in ("MC", "CR"):
                 means = [float(s[metric]) for s in seeds]
                 r[metric + "_seed_sem"] = str(statistics.stdev(means) / math.sqrt(len(means)))
         filled.append(r)
     return filled
+
+
+def paired_counts(runs, alpha):
+    """On how many seeds alpha's run has a higher MC, and a lower CR, than alpha = 0's run
+    of the same seed; None without both alphas' runs."""
+    selfish, other = runs.get(0.0, {}), runs.get(alpha, {})
+    seeds = sorted(set(selfish) & set(other))
+    if not seeds:
+        return None
+    higher = sum(float(other[s]["MC"]) > float(selfish[s]["MC"]) for s in seeds)
+    lower = sum(float(other[s]["CR"]) < float(selfish[s]["CR"]) for s in seeds)
+    return higher, lower, len(seeds)
 
 
 def in_sems(z):
@@ -69,15 +88,16 @@ def in_sems(z):
 
 def cell_report(path):
     rows = read(path)
-    grid = with_seed_sems(path, [r for r in rows if r["policy"] == "fixed-alpha"])
+    runs = seed_runs(path)
+    grid = with_seed_sems([r for r in rows if r["policy"] == "fixed-alpha"], runs)
     by_alpha = {float(r["alpha"]): r for r in grid}
     name = path.rsplit("/", 1)[-1].removesuffix(".csv")
     out = [f"#### {name}", "", "| policy | α | seeds × episodes | MC | AT (s) | CR |", "|---|---|---|---|---|---|"]
     for r in rows:
         alpha = f"{float(r['alpha']):.2f}" if r["alpha"] else "–"
         label = r["policy"]
-        runs = f"{r['seeds']} × {int(r['episodes']) // int(r['seeds'])}"
-        out.append(f"| {label} | {alpha} | {runs} | {float(r['MC']):.1f} ± {float(r['MC_sem']):.1f} | "
+        draws = f"{r['seeds']} × {int(r['episodes']) // int(r['seeds'])}"
+        out.append(f"| {label} | {alpha} | {draws} | {float(r['MC']):.1f} ± {float(r['MC_sem']):.1f} | "
                    f"{float(r['AT']):.2f} ± {float(r['AT_sem']):.2f} | {float(r['CR']):.1f} ± {float(r['CR_sem']):.1f} |")
     depends = []
     for a, b in itertools.combinations(grid, 2):
@@ -100,6 +120,9 @@ def cell_report(path):
             seed_cr, _ = separation(selfish, by_alpha[alpha], "CR", "CR_seed_sem")
             gains.append(f"α={alpha:g}: MC {d_mc:+.1f} ({z_mc:+.1f} SEM; {in_sems(seed_mc)} seed SEM), "
                          f"CR {d_cr:+.1f} ({z_cr:+.1f} SEM; {in_sems(seed_cr)} seed SEM)")
+            counts = paired_counts(runs, alpha)
+            if counts:
+                gains[-1] += f", paired by seed: MC higher on {counts[0]}/{counts[2]}, CR lower on {counts[1]}/{counts[2]}"
             verdicts = [text for ok, text in ((z_mc > 2, "MC gains"), (z_cr < -2, "CR falls")) if ok]
             costs = [text for ok, text in ((z_mc < -2, "MC falls"), (z_cr > 2, "CR rises")) if ok]
             if verdicts:

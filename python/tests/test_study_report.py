@@ -27,6 +27,8 @@ def test_seed_sems_come_from_the_runs_csv_beside_an_old_sweep(tmp_path):
     # MC +10 over hypot(1, 1) episode SEMs and hypot(5, 0) seed SEMs; CR -10 over hypot(2, 2) and hypot(5, 5).
     assert "α=0.5: MC +10.0 (+7.1 SEM; +2.0 seed SEM), CR -10.0 (-3.5 SEM; -1.4 seed SEM)" in line
     assert "**altruism pays** (MC gains, CR falls)" in line
+    # Seed 1: MC 80 -> 95 higher, CR 50 -> 30 lower; seed 2: MC 90 -> 95 higher, CR 40 -> 40 not lower.
+    assert "paired by seed: MC higher on 2/2, CR lower on 1/2" in line
 
 
 def test_a_sweep_with_seed_sem_columns_uses_them(tmp_path):
@@ -34,7 +36,9 @@ def test_a_sweep_with_seed_sem_columns_uses_them(tmp_path):
     cell.write_text(SWEEP + ",MC_seed_sem,CR_seed_sem\n"
                     "fixed-alpha,0,0,8,160,85,1,1,0,45,2,3,4\nfixed-alpha,1,1,8,160,91,1,1,0,40,2,3,4\n")
     # MC +6 over hypot(3, 3); CR -5 over hypot(4, 4).
-    assert "α=1: MC +6.0 (+4.2 SEM; +1.4 seed SEM), CR -5.0 (-1.8 SEM; -0.9 seed SEM)" in dilemma_line(cell)
+    line = dilemma_line(cell)
+    assert "α=1: MC +6.0 (+4.2 SEM; +1.4 seed SEM), CR -5.0 (-1.8 SEM; -0.9 seed SEM)" in line
+    assert "paired by seed" not in line, "no runs CSV, nothing to pair"
 
 
 def test_without_seed_sems_the_seed_column_says_so(tmp_path):
