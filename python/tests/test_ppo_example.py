@@ -20,7 +20,10 @@ def load_example():
 
 def test_ppo_raises_the_training_mc_over_the_untrained_policy():
     example = load_example()
-    args = example.parse_args(["--modules", "6", "--seed", "1", "--total-steps", "250000", "--target-mc", "0"])
+    # The step budget ends the run, never the clock: the example's default time limit would
+    # cut it short on a loaded machine and make the outcome depend on its speed.
+    args = example.parse_args(["--modules", "6", "--seed", "1", "--total-steps", "250000", "--target-mc", "0",
+                               "--time-limit", "1e9"])
     history = example.train(args)
     window = [h for h in history if h["episodes"] == args.mc_window]
     assert window, "episodes finished"
