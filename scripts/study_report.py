@@ -28,10 +28,6 @@ def read(path):
         return list(csv.DictReader(f))
 
 
-def value(row, metric):
-    return float(row[metric]), float(row[metric + "_sem"])
-
-
 def separation(a, b, metric, sem_column=None):
     """(b - a) in units of the combined SEM (the episode SEM unless `sem_column` is named),
     and the difference itself; None for the first where either row lacks that SEM."""
