@@ -14,22 +14,11 @@ evaluations/<method>-<task>-s<seed>-compare.json (the runs behind a table's pool
     scripts/compare_report.py --per-seed COMPARE_DIR
 """
 import csv
-import json
-import math
 import os
 import re
-import statistics
 import sys
 
-
-def separation(a, b, metric, sem_column):
-    """(b - a) over the combined SEM of `sem_column`, or None where either SEM is missing."""
-    sa, sb = a.get(sem_column), b.get(sem_column)
-    if not sa or not sb:
-        return None
-    sem = math.hypot(float(sa), float(sb))
-    difference = float(b[metric]) - float(a[metric])
-    return difference / sem if sem > 0 else math.copysign(math.inf, difference)
+from report_common import episode_means, separation
 
 
 def per_seed(folder):
@@ -41,10 +30,9 @@ def per_seed(folder):
         match = re.fullmatch(r"([^-]+)-(.+)-s([0-9]+)-compare\.json", name)
         if not match:
             continue
-        with open(os.path.join(evaluations, name)) as f:
-            episodes = json.load(f)["result"]
-        means = tuple(statistics.fmean(e[key] for e in episodes) for key in ("congruence", "conflict_rate"))
-        cells.setdefault((match.group(2), match.group(1)), []).append((int(match.group(3)), *means))
+        _, means = episode_means(os.path.join(evaluations, name))
+        cells.setdefault((match.group(2), match.group(1)), []).append(
+            (int(match.group(3)), means["congruence"], means["conflict_rate"]))
     if not cells:
         sys.exit(f"error: no <method>-<task>-s<seed>-compare.json in '{evaluations}'")
     lines = ["| task | method | seeds | per-seed MC | per-seed CR |", "|---|---|---|---|---|"]
@@ -71,12 +59,12 @@ def main(argv):
         if a is None or b is None:
             sys.exit(f"error: {argv[1]} has no row for {first} or {second} on {task}")
         for metric in ("MC", "CR"):
-            episode = separation(a, b, metric, metric + "_sem")
-            seed = separation(a, b, metric, metric + "_seed_sem")
+            episode, difference = separation(a, b, metric, metric + "_sem")
+            seed, _ = separation(a, b, metric, metric + "_seed_sem")
             lines.append(f"| {task} | {metric} | {float(a[metric]):.1f} | {float(b[metric]):.1f} | "
-                         f"{float(b[metric]) - float(a[metric]):+.1f} | {episode:+.2f} | "
-                         + ("-" if seed is None else f"{seed:+.2f}") + " |")
+                         f"{difference:+.1f} | {episode:+.2f} | " + ("-" if seed is None else f"{seed:+.2f}") + " |")
     print("\n".join(lines))
+
 
 if __name__ == "__main__":
     main(sys.argv)

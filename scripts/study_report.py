@@ -22,21 +22,12 @@ import os
 import statistics
 import sys
 
+from report_common import separation
+
 
 def read(path):
     with open(path, newline="") as f:
         return list(csv.DictReader(f))
-
-
-def separation(a, b, metric, sem_column=None):
-    """(b - a) in units of the combined SEM (the episode SEM unless `sem_column` is named),
-    and the difference itself; None for the first where either row lacks that SEM."""
-    column = sem_column or metric + "_sem"
-    if not a.get(column) or not b.get(column):
-        return None, float(b[metric]) - float(a[metric])
-    (ma, sa), (mb, sb) = (float(a[metric]), float(a[column])), (float(b[metric]), float(b[column]))
-    sem = math.hypot(sa, sb)
-    return (mb - ma) / sem if sem > 0 else math.copysign(math.inf, mb - ma), mb - ma
 
 
 def seed_runs(path):
@@ -98,7 +89,7 @@ def cell_report(path):
     depends = []
     for a, b in itertools.combinations(grid, 2):
         for metric in ("MC", "CR"):
-            z, d = separation(a, b, metric)
+            z, d = separation(a, b, metric, metric + "_sem")
             if abs(z) > 2:
                 depends.append((abs(z), f"{metric} α={a['alpha']}→{b['alpha']}: {d:+.1f} ({z:+.1f} SEM)"))
     depends.sort(reverse=True)
@@ -110,8 +101,8 @@ def cell_report(path):
         for alpha in (0.5, 1.0):
             if alpha not in by_alpha:
                 continue
-            z_mc, d_mc = separation(selfish, by_alpha[alpha], "MC")
-            z_cr, d_cr = separation(selfish, by_alpha[alpha], "CR")
+            z_mc, d_mc = separation(selfish, by_alpha[alpha], "MC", "MC_sem")
+            z_cr, d_cr = separation(selfish, by_alpha[alpha], "CR", "CR_sem")
             seed_mc, _ = separation(selfish, by_alpha[alpha], "MC", "MC_seed_sem")
             seed_cr, _ = separation(selfish, by_alpha[alpha], "CR", "CR_seed_sem")
             gains.append(f"α={alpha:g}: MC {d_mc:+.1f} ({z_mc:+.1f} SEM; {in_sems(seed_mc)} seed SEM), "

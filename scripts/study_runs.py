@@ -10,11 +10,11 @@ CELL_DIR is a sweep's output folder (runs/study/<preset>-<task>-n<N>); its runs/
 holds one run folder per method and seed, each with evaluation.json and metrics.csv.
 """
 import csv
-import json
 import os
 import re
-import statistics
 import sys
+
+from report_common import episode_means
 
 
 def final_row(run):
@@ -34,13 +34,11 @@ def main(cell):
         evaluation = os.path.join(runs, name, "evaluation.json")
         if not match or not os.path.exists(evaluation):
             continue
-        with open(evaluation) as f:
-            episodes = json.load(f)["result"]
+        episodes, mean = episode_means(evaluation)
         last = final_row(os.path.join(runs, name))
         policy = "appo" if match.group(1) == "appo" else "fixed-alpha"
-        mean = lambda key: statistics.fmean(e[key] for e in episodes)  # noqa: E731
-        out.writerow([name, policy, match.group(2) or "", match.group(3), len(episodes), f"{mean('congruence'):.4g}",
-                      f"{mean('average_time'):.4g}", f"{mean('conflict_rate'):.4g}", last.get("alpha_mean", ""),
+        out.writerow([name, policy, match.group(2) or "", match.group(3), episodes, f"{mean['congruence']:.4g}",
+                      f"{mean['average_time']:.4g}", f"{mean['conflict_rate']:.4g}", last.get("alpha_mean", ""),
                       last.get("alpha_abs_mean", "")])
 
 

@@ -43,7 +43,7 @@ def test_per_seed_means_of_a_compare_folder(tmp_path):
     episodes = {("appo", "r2t", 2): [(90, 40), (100, 50)], ("appo", "r2t", 10): [(80, 20)],
                 ("ippo1", "r2t", 1): [(70, 60), (80, 70), (90, 80)]}
     for (method, task, seed), values in episodes.items():
-        result = [{"congruence": mc, "conflict_rate": cr} for mc, cr in values]
+        result = [{"congruence": mc, "average_time": 1.0, "conflict_rate": cr} for mc, cr in values]
         (evaluations / f"{method}-{task}-s{seed}-compare.json").write_text(json.dumps({"result": result}))
     out = subprocess.run([sys.executable, SCRIPT, "--per-seed", str(tmp_path)], capture_output=True, text=True)
     assert out.returncode == 0, out.stderr

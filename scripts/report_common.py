@@ -1,0 +1,26 @@
+"""What the report scripts (compare_report, study_report, study_runs) share: the difference
+of two table rows in units of their combined SEM, and the test-episode means of one run's
+evaluation file."""
+import json
+import math
+import statistics
+
+
+def separation(a, b, metric, sem_column):
+    """(b - a) in units of sqrt(SEM_a^2 + SEM_b^2) taken from `sem_column`, or None where
+    either row lacks that SEM; and the difference b - a itself."""
+    difference = float(b[metric]) - float(a[metric])
+    sa, sb = a.get(sem_column), b.get(sem_column)
+    if not sa or not sb:
+        return None, difference
+    sem = math.hypot(float(sa), float(sb))
+    return (difference / sem if sem > 0 else math.copysign(math.inf, difference)), difference
+
+
+def episode_means(path):
+    """The number of test episodes in an evaluation JSON (its "result" list) and their mean
+    congruence, average time and conflict rate."""
+    with open(path) as f:
+        episodes = json.load(f)["result"]
+    means = {key: statistics.fmean(e[key] for e in episodes) for key in ("congruence", "average_time", "conflict_rate")}
+    return len(episodes), means
