@@ -88,7 +88,9 @@ void add_schelling(CLI::App& analyze, Run& run) {
   c->ao.add_to(*schelling);
   schelling->add_option("--from", c->so.from, "Folder with fixed-alpha1-<task>-s<seed> and fixed-alpha-1-<task>-s<seed> runs")
       ->check(CLI::ExistingDirectory);
-  schelling->add_option("--seed", c->so.seed, "Run seed of the two policies")->capture_default_str();
+  schelling->add_option("--seeds,--seed", c->so.seeds, "Run seeds of the policy pairs, pooled in the diagram")
+      ->delimiter(',')
+      ->capture_default_str();
   schelling->add_option("--steps", c->steps, "Budget of each policy in agent-steps (default learn.steps)")
       ->check(CLI::PositiveNumber);
   schelling->callback([&run, c] { run = [c] { (*c)(); }; });

@@ -13,6 +13,13 @@ the same seed (same initial networks and episode draws).
 
     scripts/study_report.py [CSV ...]            (default: docs/data/study/*.csv)
     scripts/study_report.py --summary [CSV ...]  one table, MC / CR of every cell side by side
+    scripts/study_report.py --interaction WITH.csv WITHOUT.csv
+
+--interaction asks whether the consequences of one preset (WITH, e.g. bounce) make altruism
+pay more than another preset (WITHOUT, e.g. paper) on the same task and N: for each alpha > 0
+in both cells, the gain of alpha over alpha = 0 paired by seed in each cell, and the
+difference of those gains with the SEM of the two cells' paired gains combined (the presets'
+runs are not paired with each other). It needs both cells' runs CSVs.
 """
 import csv
 import glob
@@ -142,7 +149,43 @@ def summary(paths):
     return "\n".join(out)
 
 
+def paired_gains(runs, alpha, metric):
+    """alpha's metric minus alpha = 0's on each seed that has both runs."""
+    selfish, other = runs.get(0.0, {}), runs.get(alpha, {})
+    return [float(other[s][metric]) - float(selfish[s][metric]) for s in sorted(set(selfish) & set(other))]
+
+
+def interaction(with_path, without_path):
+    runs = {path: seed_runs(path) for path in (with_path, without_path)}
+    for path, cell_runs in runs.items():
+        if not cell_runs:
+            sys.exit(f"study_report: --interaction needs the runs CSV beside {path}")
+    names = [path.rsplit("/", 1)[-1].removesuffix(".csv") for path in (with_path, without_path)]
+    out = [f"#### {names[0]} against {names[1]}: the gain of α over α = 0, paired by seed", "",
+           "| α | metric | gain with | gain without | difference | in SEMs |", "|---|---|---|---|---|---|"]
+    alphas = sorted(a for a in set(runs[with_path]) & set(runs[without_path]) if a > 0)
+    for alpha in alphas:
+        for metric in ("MC", "CR"):
+            gains = [paired_gains(runs[path], alpha, metric) for path in (with_path, without_path)]
+            if min(len(g) for g in gains) < 2:
+                continue
+            means = [statistics.fmean(g) for g in gains]
+            sems = [statistics.stdev(g) / math.sqrt(len(g)) for g in gains]
+            sem = math.hypot(*sems)
+            difference = means[0] - means[1]
+            z = difference / sem if sem > 0 else math.copysign(math.inf, difference)
+            out.append(f"| {alpha:g} | {metric} | {means[0]:+.1f} ± {sems[0]:.1f} ({len(gains[0])} seeds) | "
+                       f"{means[1]:+.1f} ± {sems[1]:.1f} ({len(gains[1])} seeds) | {difference:+.1f} ± {sem:.1f} | "
+                       f"{z:+.1f} |")
+    return "\n".join(out) + "\n"
+
+
 def main(args):
+    if args and args[0] == "--interaction":
+        if len(args) != 3:
+            sys.exit("study_report: --interaction takes two cells, WITH.csv WITHOUT.csv")
+        print(interaction(args[1], args[2]))
+        return
     paths = [a for a in args if a != "--summary"]
     paths = paths or sorted(p for p in glob.glob("docs/data/study/*.csv") if not p.endswith("-runs.csv"))
     if not paths:

@@ -84,13 +84,14 @@ void expect_complete_csv(const std::string& csv, const std::string& header, std:
   const std::vector<std::string> lines = lines_of(csv);
   ASSERT_EQ(lines.size(), rows + 1) << csv;
   EXPECT_EQ(lines[0], header);
-  const std::size_t columns = fields_of(header).size();
-  const bool has_seed_sems = header.ends_with(",MC_seed_sem,CR_seed_sem");
+  const std::vector<std::string> names = fields_of(header);
+  const std::size_t columns = names.size();
   for (std::size_t r = 1; r < lines.size(); ++r) {
     const std::vector<std::string> fields = fields_of(lines[r]);
     ASSERT_EQ(fields.size(), columns) << lines[r];
-    const bool no_seed_sem = has_seed_sems && fields[columns - 2].empty() && fields[columns - 1].empty();
-    for (std::size_t n = static_cast<std::size_t>(text); n < (no_seed_sem ? columns - 2 : columns); ++n) {
+    for (std::size_t n = static_cast<std::size_t>(text); n < columns; ++n) {
+      // A seed SEM is empty where nothing is pooled over seeds; every other field is a number.
+      if (names[n].ends_with("_seed_sem") && fields[n].empty()) continue;
       char* end = nullptr;
       const double value = std::strtod(fields[n].c_str(), &end);
       EXPECT_TRUE(end != fields[n].c_str() && *end == '\0' && std::isfinite(value)) << "row " << r << ": " << lines[r];
@@ -269,7 +270,9 @@ TEST(Experiment, FixedAlphaRunNames) {
   EXPECT_EQ(fs::path(fixed_alpha_run(tiny_run(), -0.5, "runs", 3).dir).filename(), "fixed-alpha-0.5-r2t-s3");
 }
 
-const std::string kSchellingHeader = "k,cooperate_mean,cooperate_sem,defect_mean,defect_sem,episodes";
+const std::string kSchellingHeader =
+    "k,cooperate_mean,cooperate_sem,defect_mean,defect_sem,defect_gain_mean,defect_gain_sem,cooperate_seed_sem,"
+    "defect_seed_sem,defect_gain_seed_sem,episodes,seeds";
 
 SchellingOptions tiny_schelling(const fs::path& out) {
   SchellingOptions o;
@@ -296,8 +299,10 @@ TEST(Schelling, WritesTheDiagramThenReusesRunsAndCells) {
   const std::string csv = read_file((out / "schelling.csv").string());
   expect_complete_csv(csv, kSchellingHeader, 6);
   for (const SchellingRow& row : first.rows) {
-    EXPECT_EQ(row.cooperate.n, 2);
-    EXPECT_EQ(row.defect.n, 2);
+    EXPECT_EQ(row.cooperate.episodes.n, 2);
+    EXPECT_EQ(row.defect.episodes.n, 2);
+    EXPECT_EQ(row.cooperate.seeds, 1);
+    EXPECT_TRUE(std::isnan(row.cooperate.seed_sem)) << "one seed has no seed SEM";
   }
   EXPECT_TRUE(fs::exists(out / "runs" / "fixed-alpha1-r2t-s1" / "checkpoint.pt"));
   EXPECT_TRUE(fs::exists(out / "runs" / "fixed-alpha-1-r2t-s1" / "checkpoint.pt"));
@@ -318,6 +323,44 @@ TEST(Schelling, WritesTheDiagramThenReusesRunsAndCells) {
   EXPECT_EQ(taken.work.reused, 2);
   EXPECT_EQ(read_file(from.out + "/schelling.csv"), csv);
   expect_plot(out / "schelling");
+}
+
+TEST(Schelling, PoolsThePolicySeedsPairedByEpisode) {
+  const fs::path out = scratch("schelling_seeds");
+  SchellingOptions o = tiny_schelling(out);
+  o.seeds = {1, 2};
+  const SchellingResult result = run_schelling(o, never, false);
+  ASSERT_TRUE(result.complete);
+  EXPECT_EQ(result.work.trained, 4) << "a cooperator and a defector per seed";
+  ASSERT_EQ(result.rows.size(), 6u);
+  for (const SchellingRow& row : result.rows) {
+    const auto seed_values = [&](std::uint64_t seed, const char* role) {
+      const nlohmann::json cell =
+          read_json((out / "cells" / ("s" + std::to_string(seed)) / ("k" + std::to_string(row.cooperators) + ".json")).string());
+      return cell.at("result").at(role).get<std::vector<double>>();
+    };
+    const std::vector<double> c1 = seed_values(1, "cooperate"), c2 = seed_values(2, "cooperate");
+    const std::vector<double> d1 = seed_values(1, "defect"), d2 = seed_values(2, "defect");
+    ASSERT_EQ(c1.size(), 2u);
+    const double c_mean1 = (c1[0] + c1[1]) / 2, c_mean2 = (c2[0] + c2[1]) / 2;
+    const double g_mean1 = (d1[0] - c1[0] + d1[1] - c1[1]) / 2, g_mean2 = (d2[0] - c2[0] + d2[1] - c2[1]) / 2;
+    EXPECT_EQ(row.cooperate.episodes.n, 4);
+    EXPECT_EQ(row.cooperate.seeds, 2);
+    EXPECT_NEAR(row.cooperate.episodes.mean, (c_mean1 + c_mean2) / 2, 1e-12);
+    // Two seeds: the SEM of their means is half their difference.
+    EXPECT_NEAR(row.cooperate.seed_sem, std::abs(c_mean1 - c_mean2) / 2, 1e-12);
+    EXPECT_NEAR(row.defect_gain.episodes.mean, row.defect.episodes.mean - row.cooperate.episodes.mean, 1e-12);
+    EXPECT_NEAR(row.defect_gain.seed_sem, std::abs(g_mean1 - g_mean2) / 2, 1e-12);
+  }
+  const std::string csv = read_file((out / "schelling.csv").string());
+  expect_complete_csv(csv, kSchellingHeader, 6);
+  const std::vector<std::string> last = fields_of(lines_of(csv).back());
+  EXPECT_EQ(last[last.size() - 2], "4") << "episodes per point and role over both seeds";
+  EXPECT_EQ(last.back(), "2") << "seeds";
+
+  SchellingOptions twice = tiny_schelling(scratch("schelling_seed_twice"));
+  twice.seeds = {1, 1};
+  EXPECT_THROW(run_schelling(twice, never, false), Error);
 }
 
 TEST(Schelling, MissingPolicyInFromFolderIsAnError) {

@@ -45,3 +45,23 @@ def test_without_seed_sems_the_seed_column_says_so(tmp_path):
     cell = tmp_path / "cell.csv"
     cell.write_text(SWEEP + "\nfixed-alpha,0,0,1,20,85,1,1,0,45,2\nfixed-alpha,1,1,1,20,91,1,1,0,40,2\n")
     assert "α=1: MC +6.0 (+4.2 SEM; – seed SEM)" in dilemma_line(cell)
+
+
+def test_interaction_compares_the_paired_gains_of_two_presets(tmp_path):
+    sweep = SWEEP + "\nfixed-alpha,0,0,2,40,85,1,1,0,45,2\nfixed-alpha,1,1,2,40,95,1,1,0,35,2\n"
+    for name, rows in (("bounce", "a,fixed-alpha,0,1,20,90,1,60,0,0\nb,fixed-alpha,0,2,20,90,1,50,0,0\n"
+                                  "c,fixed-alpha,1,1,20,90,1,40,1,1\nd,fixed-alpha,1,2,20,92,1,34,1,1\n"),
+                       ("paper", "a,fixed-alpha,0,1,20,90,1,50,0,0\nb,fixed-alpha,0,2,20,90,1,50,0,0\n"
+                                 "c,fixed-alpha,1,1,20,90,1,52,1,1\nd,fixed-alpha,1,2,20,90,1,46,1,1\n")):
+        (tmp_path / f"{name}.csv").write_text(sweep)
+        (tmp_path / f"{name}-runs.csv").write_text(RUNS + rows)
+    out = subprocess.run([sys.executable, SCRIPT, "--interaction", str(tmp_path / "bounce.csv"),
+                          str(tmp_path / "paper.csv")], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    # CR gains: bounce -20, -16 (mean -18, SEM 2); paper +2, -4 (mean -1, SEM 3); -17 over hypot(2, 3) = 3.6.
+    assert "| 1 | CR | -18.0 ± 2.0 (2 seeds) | -1.0 ± 3.0 (2 seeds) | -17.0 ± 3.6 | -4.7 |" in out.stdout
+    # MC gains: bounce 0, +2 (mean +1, SEM 1); paper 0, 0 (SEM 0).
+    assert "| 1 | MC | +1.0 ± 1.0 (2 seeds) | +0.0 ± 0.0 (2 seeds) | +1.0 ± 1.0 | +1.0 |" in out.stdout
+    missing = subprocess.run([sys.executable, SCRIPT, "--interaction", str(tmp_path / "bounce.csv"),
+                              str(tmp_path / "none.csv")], capture_output=True, text=True)
+    assert missing.returncode != 0 and "runs CSV beside" in missing.stderr

@@ -490,11 +490,14 @@ std::string csv_pair(const MeanSem& m) {
   return out.str();
 }
 
-std::string csv_seed_sems(const MetricsSummary& s) {
-  if (std::isnan(s.congruence_seed_sem)) return ",";
+std::string csv_seed_sem(double sem) {
   std::ostringstream out;
-  out << s.congruence_seed_sem << ',' << s.conflict_rate_seed_sem;
+  if (!std::isnan(sem)) out << sem;
   return out.str();
+}
+
+std::string csv_seed_sems(const MetricsSummary& s) {
+  return csv_seed_sem(s.congruence_seed_sem) + ',' + csv_seed_sem(s.conflict_rate_seed_sem);
 }
 
 }  // namespace ffr

@@ -236,6 +236,9 @@ void report_outcome(const AnalysisOutcome& outcome, const std::string& out, cons
 /// "mean,sem" of a MeanSem, as the analyses' CSV columns hold it.
 std::string csv_pair(const MeanSem& m);
 
+/// A seed SEM as a CSV field: empty where it is NaN (nothing pooled over seeds).
+std::string csv_seed_sem(double sem);
+
 /// "MC_seed_sem,CR_seed_sem" of a summary, both empty where it pools no trained seeds.
 std::string csv_seed_sems(const MetricsSummary& s);
 

@@ -1,6 +1,7 @@
 #include "analysis/schelling.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <numeric>
 #include <sstream>
@@ -64,9 +65,35 @@ nlohmann::json planner_payoffs(const PlannerReference& planner, std::shared_ptr<
 
 MeanSem mean_sem_of(const nlohmann::json& values) { return mean_sem(values.get<std::vector<double>>()); }
 
+/// One payoff's values, one list per policy seed, pooled.
+PooledPayoff pool_seeds(const std::vector<std::vector<double>>& per_seed) {
+  std::vector<double> all, seed_means;
+  for (const std::vector<double>& values : per_seed) {
+    all.insert(all.end(), values.begin(), values.end());
+    seed_means.push_back(mean_sem(values).mean);
+  }
+  return {mean_sem(all), seed_sem(seed_means), static_cast<int>(per_seed.size())};
+}
+
+/// The row of one k from each seed's cell, in seed order.
+SchellingRow pool_cells(int k, const std::vector<nlohmann::json>& cells) {
+  std::vector<std::vector<double>> cooperate, defect, gain;
+  for (const nlohmann::json& cell : cells) {
+    cooperate.push_back(cell.at("cooperate").get<std::vector<double>>());
+    defect.push_back(cell.at("defect").get<std::vector<double>>());
+    gain.emplace_back();
+    for (std::size_t e = 0; e < cooperate.back().size(); ++e) gain.back().push_back(defect.back()[e] - cooperate.back()[e]);
+  }
+  return {k, pool_seeds(cooperate), pool_seeds(defect), pool_seeds(gain)};
+}
+
+/// The error a point is drawn with: the seed SEM when there are seeds to compare, else the episode SEM.
+double plotted_error(const PooledPayoff& p) { return std::isnan(p.seed_sem) ? p.episodes.sem : p.seed_sem; }
+
 PlotSpec schelling_plot(const SchellingOptions& o, const SchellingResult& r, int modules) {
   PlotSpec plot;
-  plot.title = "Schelling diagram on " + o.base.env.task.name + " (N = " + std::to_string(modules) + ", " +
+  const std::string seeds = o.seeds.size() > 1 ? count_of(o.seeds.size(), "policy seed") + " (band: seed SEM), " : "";
+  plot.title = "Schelling diagram on " + o.base.env.task.name + " (N = " + std::to_string(modules) + ", " + seeds +
                count_of(static_cast<std::size_t>(o.test.episodes), "episode") + " per point, random roles)";
   plot.x_label = "k: cooperators (α = +1) among the other " + std::to_string(modules - 1) + " modules";
   plot.y_label = "focal module's return Σ_t R_i,t (reward units per episode)";
@@ -74,10 +101,10 @@ PlotSpec schelling_plot(const SchellingOptions& o, const SchellingResult& r, int
   PlotSeries defect{"focal module defects (α = −1)", SeriesStyle::band, {}, {}, {}, {}, 1};
   for (const SchellingRow& row : r.rows) {
     for (PlotSeries* s : {&cooperate, &defect}) s->x.push_back(row.cooperators);
-    cooperate.y.push_back(row.cooperate.mean);
-    cooperate.y_err.push_back(row.cooperate.sem);
-    defect.y.push_back(row.defect.mean);
-    defect.y_err.push_back(row.defect.sem);
+    cooperate.y.push_back(row.cooperate.episodes.mean);
+    cooperate.y_err.push_back(plotted_error(row.cooperate));
+    defect.y.push_back(row.defect.episodes.mean);
+    defect.y_err.push_back(plotted_error(row.defect));
   }
   plot.series = {cooperate, defect};
   if (r.planner) {
@@ -135,54 +162,68 @@ void MixedPopulationController::act(const Env& env, std::span<float> actions) {
 }
 
 SchellingResult run_schelling(const SchellingOptions& o, const std::atomic<bool>& stop, bool show_progress) {
+  if (o.seeds.empty()) throw Error("the Schelling diagram needs at least one policy seed");
+  for (auto seed = o.seeds.begin(); seed != o.seeds.end(); ++seed) {
+    if (std::find(o.seeds.begin(), seed, *seed) != seed) {
+      throw Error("policy seed " + std::to_string(*seed) + " is given twice: each seed's pair is pooled once");
+    }
+  }
   Experiment ex(o.out, "schelling", o.invocation, stop, show_progress);
   SchellingResult result;
   const EnvSettings& env_settings = o.base.env;
   auto task = std::make_shared<const Task>(make_task(env_settings.task, env_settings.world.radius));
   Env env(task, env_settings);
-  nlohmann::json policies;
   const std::string runs = (fs::path(o.out) / "runs").string();
-  const RunRequest cooperate = fixed_alpha_run(o.base, 1, runs, o.seed), defect = fixed_alpha_run(o.base, -1, runs, o.seed);
-  // Under MPI the two trainings are shared; policies taken --from leave the ranks nothing to share.
-  if (!ex.share(o.from.empty() ? 2 : 0, [&](std::size_t k) { return ex.ensure_trained(k == 0 ? cooperate : defect); })) {
+  std::vector<RunRequest> pairs;  // per seed: the cooperator, then the defector
+  for (const std::uint64_t seed : o.seeds) {
+    pairs.push_back(fixed_alpha_run(o.base, 1, runs, seed));
+    pairs.push_back(fixed_alpha_run(o.base, -1, runs, seed));
+  }
+  // Under MPI the trainings are shared; policies taken --from leave the ranks nothing to share.
+  if (!ex.share(o.from.empty() ? pairs.size() : 0, [&](std::size_t i) { return ex.ensure_trained(pairs[i]); })) {
     return ended_early<SchellingResult>(ex);
   }
-  // Trains or finds the two policies, then plays k = 0..N-1; false when stopped.
-  const auto collect = [&] {
-    std::string cooperator, defector;
+  nlohmann::json policies = nlohmann::json::array();
+  std::vector<std::vector<nlohmann::json>> cells(static_cast<std::size_t>(task->size()));  // per k, per seed
+  // Trains or finds one seed's two policies, then plays k = 0..N-1; false when stopped.
+  const auto collect = [&](std::size_t s) {
+    const std::uint64_t seed = o.seeds[s];
+    std::string cooperator = pairs[2 * s].dir, defector = pairs[2 * s + 1].dir;
     if (o.from.empty()) {
-      for (const RunRequest* run : {&cooperate, &defect}) {
+      for (const RunRequest* run : {&pairs[2 * s], &pairs[2 * s + 1]}) {
         if (ex.stopped() || !ex.ensure_trained(*run)) return false;
       }
-      cooperator = cooperate.dir;
-      defector = defect.dir;
     } else {
-      cooperator = policy_dir(o.from, fixed_alpha_method(1), task->name, o.seed);
-      defector = policy_dir(o.from, fixed_alpha_method(-1), task->name, o.seed);
+      cooperator = policy_dir(o.from, fixed_alpha_method(1), task->name, seed);
+      defector = policy_dir(o.from, fixed_alpha_method(-1), task->name, seed);
       ex.use_policy(cooperator);
       ex.use_policy(defector);
     }
-    policies = {{"cooperator", cooperator}, {"defector", defector}};
+    policies.push_back({{"seed", seed}, {"cooperator", cooperator}, {"defector", defector}});
     std::unique_ptr<PolicyController> c = load_policy(cooperator, env_settings), d = load_policy(defector, env_settings);
     nlohmann::json key = {{"cooperator", policy_key(*c)}, {"defector", policy_key(*d)}, {"env", env_settings},
                           {"episodes", o.test.episodes}, {"seed", o.test.seed}, {"deterministic", true}};
     MixedPopulationController mixed(std::move(c), std::move(d));
+    const fs::path seed_cells = fs::path(o.out) / "cells" / ("s" + std::to_string(seed));
     for (int k = 0; k < task->size(); ++k) {
       if (ex.stopped()) return false;
       key["cooperators"] = k;
-      const nlohmann::json cell = ex.cached((fs::path(o.out) / "cells" / ("k" + std::to_string(k) + ".json")).string(),
-                                            key, [&] {
-                                              ex.note("schelling: k = " + std::to_string(k) + " of 0.." +
-                                                      std::to_string(task->size() - 1));
-                                              return play_cell(mixed, env, k, o.test, show_progress);
-                                            });
-      result.rows.push_back({k, mean_sem_of(cell.at("cooperate")), mean_sem_of(cell.at("defect"))});
+      cells[static_cast<std::size_t>(k)].push_back(
+          ex.cached((seed_cells / ("k" + std::to_string(k) + ".json")).string(), key, [&] {
+            ex.note("schelling: seed " + std::to_string(seed) + ", k = " + std::to_string(k) + " of 0.." +
+                    std::to_string(task->size() - 1));
+            return play_cell(mixed, env, k, o.test, show_progress);
+          }));
     }
     return true;
   };
-  const bool collected = collect();
-  result.work = ex.counts();
-  if (!collected) return result;
+  for (std::size_t s = 0; s < o.seeds.size(); ++s) {
+    if (!collect(s)) {
+      result.work = ex.counts();
+      return result;
+    }
+  }
+  for (int k = 0; k < task->size(); ++k) result.rows.push_back(pool_cells(k, cells[static_cast<std::size_t>(k)]));
   if (o.planner.enabled) {
     const nlohmann::json key = {{"planner", o.planner.settings}, {"env", env_settings}, {"episodes", o.planner.episodes},
                                 {"seed", o.test.seed}, {"payoff", "mean module return"}};
@@ -191,10 +232,11 @@ SchellingResult run_schelling(const SchellingOptions& o, const std::atomic<bool>
   }
   const nlohmann::json details = {
       {"settings", run_settings_to_json(o.base)},
-      {"seed", o.seed},
+      {"seeds", o.seeds},
       {"policies", policies},
       {"test", {{"episodes", o.test.episodes}, {"seed", o.test.seed}, {"deterministic", true}}},
       {"payoff", "the focal module's return: sum over the episode of R_i,t (SPEC §4)"},
+      {"defect_gain", "defect - cooperate, paired by episode seed; seed SEMs over the policy seeds' own means"},
       {"roles", "per episode seed: a uniformly random focal module and k uniformly random cooperators among the others"},
       {"planner", result.planner ? nlohmann::json{{"settings", o.planner.settings},
                                                   {"episodes", o.planner.episodes},
@@ -209,9 +251,13 @@ SchellingResult run_schelling(const SchellingOptions& o, const std::atomic<bool>
 
 std::string schelling_csv(const std::vector<SchellingRow>& rows) {
   std::ostringstream out;
-  out << "k,cooperate_mean,cooperate_sem,defect_mean,defect_sem,episodes\n";
+  out << "k,cooperate_mean,cooperate_sem,defect_mean,defect_sem,defect_gain_mean,defect_gain_sem,"
+         "cooperate_seed_sem,defect_seed_sem,defect_gain_seed_sem,episodes,seeds\n";
   for (const SchellingRow& r : rows) {
-    out << r.cooperators << ',' << csv_pair(r.cooperate) << ',' << csv_pair(r.defect) << ',' << r.cooperate.n << '\n';
+    out << r.cooperators << ',' << csv_pair(r.cooperate.episodes) << ',' << csv_pair(r.defect.episodes) << ','
+        << csv_pair(r.defect_gain.episodes) << ',' << csv_seed_sem(r.cooperate.seed_sem) << ','
+        << csv_seed_sem(r.defect.seed_sem) << ',' << csv_seed_sem(r.defect_gain.seed_sem) << ','
+        << r.cooperate.episodes.n << ',' << r.cooperate.seeds << '\n';
   }
   return out.str();
 }

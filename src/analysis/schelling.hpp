@@ -2,9 +2,11 @@
 // The Schelling diagram (SPEC §10): a cooperating (alpha = +1) and a defecting (alpha = -1)
 // fixed-alpha policy share one population; for k = 0..N-1 cooperators among the N-1 other
 // modules, the focal module's payoff (its return, sum over t of R_i,t) when it cooperates
-// and when it defects. docs/analysis.md.
+// and when it defects, pooled over the pairs of policies of several training seeds.
+// docs/analysis.md.
 #include <atomic>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <span>
@@ -18,9 +20,11 @@ namespace ffr {
 
 struct SchellingOptions {
   RunSettings base;       ///< environment and learner of the two policies (algo, alpha set here)
-  std::uint64_t seed = 1;  ///< the policies' run seed
-  /// Folder holding fixed-alpha1-<task>-s<seed> and fixed-alpha-1-<task>-s<seed> (e.g. a
-  /// sweep's runs/), used as they are; "" trains them into <out>/runs.
+  /// The run seeds of the policy pairs: each seed's cooperator and defector play every k
+  /// among themselves, and the rows pool the seeds.
+  std::vector<std::uint64_t> seeds{1};
+  /// Folder holding fixed-alpha1-<task>-s<seed> and fixed-alpha-1-<task>-s<seed> for every
+  /// seed (e.g. a sweep's runs/), used as they are; "" trains them into <out>/runs.
   std::string from;
   TestEpisodes test{50, 1000};  ///< episodes per k (each played once with the focal module cooperating, once defecting)
   PlannerReference planner;
@@ -28,9 +32,19 @@ struct SchellingOptions {
   std::string invocation;  ///< recorded in the manifest
 };
 
+/// A payoff pooled over the policy seeds.
+struct PooledPayoff {
+  MeanSem episodes;  ///< over every episode of every seed
+  double seed_sem = std::numeric_limits<double>::quiet_NaN();  ///< of the seeds' own means; NaN for one seed
+  int seeds = 0;                                               ///< policy seeds pooled
+};
+
 struct SchellingRow {
-  int cooperators = 0;        ///< k, among the other N-1 modules
-  MeanSem cooperate, defect;  ///< the focal module's return when it cooperates / defects
+  int cooperators = 0;             ///< k, among the other N-1 modules
+  PooledPayoff cooperate, defect;  ///< the focal module's return when it cooperates / defects
+  /// defect - cooperate, paired by episode (both plays share the start and the others'
+  /// roles): what the focal module gains by defecting. A social dilemma has it above 0.
+  PooledPayoff defect_gain;
 };
 
 struct SchellingResult : AnalysisOutcome {
@@ -67,12 +81,15 @@ class MixedPopulationController final : public Controller {
   std::vector<float> coordination_, defector_actions_;
 };
 
-/// Trains (or reuses, or resumes, or takes from options.from) the two policies, plays every
-/// k (each k's episodes kept in <out>/cells/, so an interrupted diagram continues where it
-/// stopped), then writes <out>/schelling.csv, schelling.{gp,png,svg} and manifest.json.
+/// Trains (or reuses, or resumes, or takes from options.from) each seed's two policies, plays
+/// every k (each seed's and k's episodes kept in <out>/cells/s<seed>/, so an interrupted
+/// diagram continues where it stopped), then writes <out>/schelling.csv,
+/// schelling.{gp,png,svg} and manifest.json.
 SchellingResult run_schelling(const SchellingOptions& options, const std::atomic<bool>& stop, bool show_progress);
 
-/// k,cooperate_mean,cooperate_sem,defect_mean,defect_sem,episodes.
+/// k,cooperate_mean,cooperate_sem,defect_mean,defect_sem,defect_gain_mean,defect_gain_sem,
+/// cooperate_seed_sem,defect_seed_sem,defect_gain_seed_sem,episodes,seeds (the seed SEMs
+/// empty for one seed; episodes per point and role, over all seeds).
 std::string schelling_csv(const std::vector<SchellingRow>& rows);
 
 }  // namespace ffr

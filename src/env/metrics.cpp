@@ -1,6 +1,7 @@
 #include "env/metrics.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "env/assignment.hpp"
 
@@ -76,6 +77,10 @@ MeanSem mean_sem(std::span<const double> values) {
   for (double v : values) squares += (v - r.mean) * (v - r.mean);
   r.sem = std::sqrt(squares / (r.n - 1)) / std::sqrt(static_cast<double>(r.n));
   return r;
+}
+
+double seed_sem(std::span<const double> seed_means) {
+  return seed_means.size() < 2 ? std::numeric_limits<double>::quiet_NaN() : mean_sem(seed_means).sem;
 }
 
 }  // namespace ffr

@@ -56,5 +56,8 @@ struct MeanSem {
   int n = 0;
 };
 MeanSem mean_sem(std::span<const double> values);
+/// The SEM of several training seeds' own means (one value per seed), NaN for fewer than two
+/// seeds: how far a mean pooled over those seeds would move with other seeds.
+double seed_sem(std::span<const double> seed_means);
 
 }  // namespace ffr

@@ -43,10 +43,8 @@ MetricsSummary summarize_seeds(const std::vector<std::vector<EpisodeMetrics>>& p
     episodes.insert(episodes.end(), own.begin(), own.end());
   }
   MetricsSummary s = summarize(episodes, static_cast<int>(per_seed.size()));
-  if (per_seed.size() > 1) {
-    s.congruence_seed_sem = mean_sem(seed_congruence).sem;
-    s.conflict_rate_seed_sem = mean_sem(seed_conflict_rate).sem;
-  }
+  s.congruence_seed_sem = seed_sem(seed_congruence);
+  s.conflict_rate_seed_sem = seed_sem(seed_conflict_rate);
   return s;
 }
 
