@@ -8,7 +8,7 @@ are unrelated, 1 when they are identical), with a permutation p-value (each run'
 shuffled on its own, 10,000 times, a fixed seed). A personal alpha that follows a module's
 role in the task shows as a W well above what shuffled rankings give; alphas that differ
 only by noise give a p-value near uniform. Beside it, each module's distance from its start
-to its goal as `ffr task show` assigns them (the nominal task, before jitter), and the rank
+to its goal as `ffr task show --json` assigns them (the nominal task, before jitter), and the rank
 correlation of the mean alpha with that distance.
 
     scripts/alpha_report.py RUN_DIR RUN_DIR [...]
@@ -16,6 +16,7 @@ correlation of the mean alpha with that distance.
 Needs the Python binding (the `ffr` package built in build/python) and the ffr binary
 ($FFR, default build/apps/ffr).
 """
+import json
 import os
 import subprocess
 import sys
@@ -47,15 +48,14 @@ def permutation_p(rankings, permutations=10000, seed=0):
 
 
 def distances(task, modules):
-    """Each module's start-to-goal distance, from the `dist` column of `ffr task show`."""
+    """Each module's start-to-goal distance, from `ffr task show --json`."""
     binary = os.environ.get("FFR", "build/apps/ffr")
-    shown = subprocess.run([binary, "task", "show", "--task", task, "--modules", str(modules)],
+    shown = subprocess.run([binary, "task", "show", "--task", task, "--modules", str(modules), "--json"],
                            capture_output=True, text=True, check=False)
     if shown.returncode != 0:
         sys.exit(f"error: `{binary} task show --task {task}` failed: {shown.stderr.strip()}")
-    # Rows: module, start "(x, y)", goal "(x, y)", then dist first after the goal's ")".
-    rows = shown.stdout.splitlines()[2:2 + modules]
-    return np.array([float(row.rsplit(")", 1)[1].split()[0]) for row in rows])
+    # Rounded so that distances equal by the shape's symmetry rank as ties, not by rounding noise.
+    return np.array([round(m["distance"], 9) for m in json.loads(shown.stdout)["modules"]])
 
 
 def load(run, ffr):

@@ -6,7 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
-
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -89,6 +89,32 @@ TEST_F(Cli, ModuleCountMismatchBetweenStartAndTarget) {
   const Outcome o = ffr("task show --task " + a + ":" + b);
   expect_error(o, "has 12 modules but");
   EXPECT_THAT(o.output, HasSubstr("has 20"));
+}
+
+TEST_F(Cli, TaskShowJsonHoldsTheTablesAssignment) {
+  const Outcome table = ffr("task show --task r2t --modules 6");
+  const Outcome json = ffr("task show --task r2t --modules 6 --json");
+  ASSERT_EQ(table.status, 0) << table.output;
+  ASSERT_EQ(json.status, 0) << json.output;
+  const nlohmann::json t = nlohmann::json::parse(json.output);
+  ASSERT_EQ(t.at("modules").size(), 6u);
+  double total = 0;
+  for (const nlohmann::json& m : t["modules"]) {
+    const double dx = m["goal"][0].get<double>() - m["start"][0].get<double>();
+    const double dy = m["goal"][1].get<double>() - m["start"][1].get<double>();
+    EXPECT_NEAR(m["distance"].get<double>(), std::hypot(dx, dy), 1e-12);
+    total += dx * dx + dy * dy;
+    // The table prints the same distance, to three decimals.
+    char distance[32];
+    std::snprintf(distance, sizeof distance, "%8.3f", m["distance"].get<double>());
+    EXPECT_THAT(table.output, HasSubstr(distance));
+  }
+  EXPECT_NEAR(t["total_squared_distance"].get<double>(), total, 1e-12);
+  EXPECT_EQ(t["target_links"].get<int>(), 5) << "a tree over six slots";
+  EXPECT_EQ(std::count_if(t["modules"].begin(), t["modules"].end(),
+                          [](const nlohmann::json& m) { return m["target_parent"].is_null(); }),
+            1)
+      << "one root";
 }
 
 TEST_F(Cli, UnknownTaskShapeControllerAndSetting) {
