@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <numeric>
 #include <sstream>
+#include <utility>
 
 #include "analysis/planning_controller.hpp"
 #include "env/env.hpp"
@@ -99,14 +100,17 @@ PlotSpec schelling_plot(const SchellingOptions& o, const SchellingResult& r, int
   plot.y_label = "focal module's return Σ_t R_i,t (reward units per episode)";
   PlotSeries cooperate{"focal module cooperates (α = +1)", SeriesStyle::band, {}, {}, {}, {}, 2};
   PlotSeries defect{"focal module defects (α = −1)", SeriesStyle::band, {}, {}, {}, {}, 1};
+  // The paired gain shows a gap that the two curves' overlapping bands hide.
+  PlotSeries gain{"its gain from defecting (defect − cooperate, paired by episode)", SeriesStyle::band, {}, {}, {}, {}, 3};
   for (const SchellingRow& row : r.rows) {
-    for (PlotSeries* s : {&cooperate, &defect}) s->x.push_back(row.cooperators);
-    cooperate.y.push_back(row.cooperate.episodes.mean);
-    cooperate.y_err.push_back(plotted_error(row.cooperate));
-    defect.y.push_back(row.defect.episodes.mean);
-    defect.y_err.push_back(plotted_error(row.defect));
+    for (auto [series, payoff] : {std::pair{&cooperate, &row.cooperate}, std::pair{&defect, &row.defect},
+                                  std::pair{&gain, &row.defect_gain}}) {
+      series->x.push_back(row.cooperators);
+      series->y.push_back(payoff->episodes.mean);
+      series->y_err.push_back(plotted_error(*payoff));
+    }
   }
-  plot.series = {cooperate, defect};
+  plot.series = {cooperate, defect, gain};
   if (r.planner) {
     plot.references.push_back({"planner " + o.planner.settings.planner.name + " (mean return of a module)",
                                r.planner->mean, 6, 3});
