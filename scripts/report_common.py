@@ -1,9 +1,19 @@
-"""What the report scripts (compare_report, study_report, study_runs) share: the difference
-of two table rows in units of their combined SEM, and the test-episode means of one run's
-evaluation file."""
+"""What the report scripts (compare_report, study_report, study_runs, schelling_report)
+share: SEMs, the difference of two table rows in units of their combined SEM, and the
+test-episode means of one run's evaluation file."""
 import json
 import math
 import statistics
+
+
+def sem_of(values):
+    """The standard error of the mean of a sample (sample standard deviation over sqrt(n))."""
+    return statistics.stdev(values) / math.sqrt(len(values))
+
+
+def in_sems(difference, sem):
+    """A difference in units of its SEM (infinite, with the difference's sign, for SEM 0)."""
+    return difference / sem if sem > 0 else math.copysign(math.inf, difference)
 
 
 def separation(a, b, metric, sem_column):
@@ -13,8 +23,7 @@ def separation(a, b, metric, sem_column):
     sa, sb = a.get(sem_column), b.get(sem_column)
     if not sa or not sb:
         return None, difference
-    sem = math.hypot(float(sa), float(sb))
-    return (difference / sem if sem > 0 else math.copysign(math.inf, difference)), difference
+    return in_sems(difference, math.hypot(float(sa), float(sb))), difference
 
 
 def episode_means(path):

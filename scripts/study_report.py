@@ -29,7 +29,7 @@ import os
 import statistics
 import sys
 
-from report_common import separation
+from report_common import in_sems, sem_of, separation
 
 
 def read(path):
@@ -58,25 +58,27 @@ def with_seed_sems(grid, runs):
         seeds = list(runs.get(float(r["alpha"]), {}).values())
         if not r.get("MC_seed_sem") and len(seeds) > 1:
             for metric in ("MC", "CR"):
-                means = [float(s[metric]) for s in seeds]
-                r[metric + "_seed_sem"] = str(statistics.stdev(means) / math.sqrt(len(means)))
+                r[metric + "_seed_sem"] = str(sem_of([float(s[metric]) for s in seeds]))
         filled.append(r)
     return filled
+
+
+def paired_gains(runs, alpha, metric):
+    """alpha's metric minus alpha = 0's on each seed that has both runs."""
+    selfish, other = runs.get(0.0, {}), runs.get(alpha, {})
+    return [float(other[s][metric]) - float(selfish[s][metric]) for s in sorted(set(selfish) & set(other))]
 
 
 def paired_counts(runs, alpha):
     """On how many seeds alpha's run has a higher MC, and a lower CR, than alpha = 0's run
     of the same seed; None without both alphas' runs."""
-    selfish, other = runs.get(0.0, {}), runs.get(alpha, {})
-    seeds = sorted(set(selfish) & set(other))
-    if not seeds:
+    mc, cr = paired_gains(runs, alpha, "MC"), paired_gains(runs, alpha, "CR")
+    if not mc:
         return None
-    higher = sum(float(other[s]["MC"]) > float(selfish[s]["MC"]) for s in seeds)
-    lower = sum(float(other[s]["CR"]) < float(selfish[s]["CR"]) for s in seeds)
-    return higher, lower, len(seeds)
+    return sum(g > 0 for g in mc), sum(g < 0 for g in cr), len(mc)
 
 
-def in_sems(z):
+def shown_sems(z):
     return "–" if z is None else f"{z:+.1f}"
 
 
@@ -112,8 +114,8 @@ def cell_report(path):
             z_cr, d_cr = separation(selfish, by_alpha[alpha], "CR", "CR_sem")
             seed_mc, _ = separation(selfish, by_alpha[alpha], "MC", "MC_seed_sem")
             seed_cr, _ = separation(selfish, by_alpha[alpha], "CR", "CR_seed_sem")
-            gains.append(f"α={alpha:g}: MC {d_mc:+.1f} ({z_mc:+.1f} SEM; {in_sems(seed_mc)} seed SEM), "
-                         f"CR {d_cr:+.1f} ({z_cr:+.1f} SEM; {in_sems(seed_cr)} seed SEM)")
+            gains.append(f"α={alpha:g}: MC {d_mc:+.1f} ({z_mc:+.1f} SEM; {shown_sems(seed_mc)} seed SEM), "
+                         f"CR {d_cr:+.1f} ({z_cr:+.1f} SEM; {shown_sems(seed_cr)} seed SEM)")
             counts = paired_counts(runs, alpha)
             if counts:
                 gains[-1] += f", paired by seed: MC higher on {counts[0]}/{counts[2]}, CR lower on {counts[1]}/{counts[2]}"
@@ -149,12 +151,6 @@ def summary(paths):
     return "\n".join(out)
 
 
-def paired_gains(runs, alpha, metric):
-    """alpha's metric minus alpha = 0's on each seed that has both runs."""
-    selfish, other = runs.get(0.0, {}), runs.get(alpha, {})
-    return [float(other[s][metric]) - float(selfish[s][metric]) for s in sorted(set(selfish) & set(other))]
-
-
 def interaction(with_path, without_path):
     runs = {path: seed_runs(path) for path in (with_path, without_path)}
     for path, cell_runs in runs.items():
@@ -170,10 +166,10 @@ def interaction(with_path, without_path):
             if min(len(g) for g in gains) < 2:
                 continue
             means = [statistics.fmean(g) for g in gains]
-            sems = [statistics.stdev(g) / math.sqrt(len(g)) for g in gains]
+            sems = [sem_of(g) for g in gains]
             sem = math.hypot(*sems)
             difference = means[0] - means[1]
-            z = difference / sem if sem > 0 else math.copysign(math.inf, difference)
+            z = in_sems(difference, sem)
             out.append(f"| {alpha:g} | {metric} | {means[0]:+.1f} ± {sems[0]:.1f} ({len(gains[0])} seeds) | "
                        f"{means[1]:+.1f} ± {sems[1]:.1f} ({len(gains[1])} seeds) | {difference:+.1f} ± {sem:.1f} | "
                        f"{z:+.1f} |")
