@@ -10,7 +10,7 @@ namespace {
 /// The flags of `ffr train`, and the work it does with them.
 struct TrainCommand {
   SettingsOptions options;
-  std::string algo, out, resume, warm_start;
+  std::string algo, base, out, resume, warm_start, init_from;
   double alpha = 0;
   OverwriteOption overwrite;
   std::int64_t steps = 0;
@@ -31,6 +31,8 @@ void TrainCommand::operator()() const {
     if (command->count("--alpha") > 0) overrides.push_back("learn.alpha=" + std::to_string(alpha));
     if (steps > 0) overrides.push_back("learn.steps=" + std::to_string(steps));
     if (!warm_start.empty()) overrides.push_back("learn.warm_start=" + warm_start);
+    if (!base.empty()) overrides.push_back("learn.base=" + base);
+    if (!init_from.empty()) overrides.push_back("learn.init_from=" + init_from);
     outcome = train_new_run(load_run_settings(options.config, overrides), seed, out,
                             overwrite.existing(), stop_on_signal(), true);
   }
@@ -51,17 +53,22 @@ void add_train(CLI::App& app, Run& run) {
   c->options.add_to(*train);
   train->add_option("--algo", c->algo, "appo, ippo1, ippo2, mfppo, copo or fixed-alpha");
   train->add_option("--alpha", c->alpha, "The frozen alpha of fixed-alpha")->check(CLI::Range(-1.0, 1.0));
+  train->add_option("--base", c->base, "none, or greedy: the policy learns a correction to the greedy controller");
   train->add_option("--steps", c->steps, "Budget in agent-steps")->check(CLI::PositiveNumber);
   train->add_option("--seed", c->seed, "Run seed")->capture_default_str();
   auto* warm_opt = train->add_option("--warm-start", c->warm_start,
                                      "Clone these demonstrations (ffr dataset) into the actor before PPO")
                        ->check(CLI::ExistingFile);
+  auto* init_opt = train->add_option("--init-from", c->init_from,
+                                     "Start from this trained run's networks (any N or task with the same observation layout)")
+                       ->check(CLI::ExistingPath);
   auto* out_opt = train->add_option("--out", c->out, "Run folder (settings, metrics.csv, checkpoint.pt)");
   auto* resume_opt = train->add_option("--resume", c->resume, "Continue the run in this folder")->check(CLI::ExistingDirectory);
   auto* overwrite_opt = c->overwrite.add_to(*train);
   out_opt->excludes(resume_opt);
   overwrite_opt->excludes(resume_opt);
   warm_opt->excludes(resume_opt);
+  init_opt->excludes(resume_opt);
   train->callback([&run, c] { run = [c] { (*c)(); }; });
 }
 

@@ -1,7 +1,8 @@
 // On-board inference: one module's deterministic action from the exported policy
 // (src/deploy/policy_file.hpp, plain loops) against libtorch's forward pass of the same
 // actor, for one module and for all 12 in one batch. The shipped appo-r2t policy:
-// 77 inputs, two tanh layers of 64, 3 outputs.
+// 77 inputs, two tanh layers of 64, 3 outputs. Also the greedy law alone: what a residual
+// policy (learn.base = greedy) adds to each decision.
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -39,6 +40,15 @@ void deployed_module_action(benchmark::State& state) {
   }
 }
 
+void greedy_law_action(benchmark::State& state) {
+  const std::vector<float> obs = random_observations(1, 77);
+  float action[3];
+  for (auto _ : state) {
+    deploy::greedy_action(obs.data(), 8, deploy::GreedyParameters{}, action);
+    benchmark::DoNotOptimize(action);
+  }
+}
+
 /// Args: modules in the batch.
 void torch_mean_action(benchmark::State& state) {
   PolicyController torch_policy(kPolicy, true, 0);
@@ -59,5 +69,6 @@ void torch_mean_action(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(deployed_module_action);
+BENCHMARK(greedy_law_action);
 BENCHMARK(torch_mean_action)->Arg(1)->Arg(12);
 BENCHMARK_MAIN();

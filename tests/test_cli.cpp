@@ -244,4 +244,36 @@ TEST_F(Cli, ExportWritesAPolicyFileAndRefusesToOverwriteIt) {
   EXPECT_FALSE(fs::exists(dir_ / "x.ffrp"));
 }
 
+TEST_F(Cli, DatasetRecordsAScriptedControllerInsteadOfThePlanner) {
+  const std::string out = (dir_ / "greedy.h5").string();
+  const Outcome o = ffr("dataset --controller greedy --task r2t --modules 6 --episodes 2 --seed 4 --out " + out);
+  ASSERT_EQ(o.status, 0) << o.output;
+  EXPECT_THAT(o.output, HasSubstr("controller greedy · 2 episodes"));
+  EXPECT_TRUE(fs::exists(out));
+  expect_error(ffr("dataset --controller walk --task r2t --episodes 1 --out " + (dir_ / "w.h5").string()),
+               "unknown controller 'walk'");
+  const Outcome both = ffr("dataset --controller greedy --planner rrtstar --task r2t --episodes 1 --out " +
+                           (dir_ / "b.h5").string());
+  EXPECT_EQ(both.status, 2) << both.output;
+  EXPECT_THAT(both.output, HasSubstr("--planner"));
+}
+
+TEST_F(Cli, TrainRefusesAnUnknownBaseAndAnInitFromOfAnotherLayout) {
+  expect_error(ffr("train --base planner --out " + (dir_ / "x").string()), "learn.base");
+  const std::string source = (dir_ / "source").string();
+  const std::string tiny = " --modules 6 --steps 1 --set learn.worlds=1 --set learn.env_threads=1 --set episode.t_max=20";
+  ASSERT_EQ(ffr("train --algo ippo1 --base greedy" + tiny + " --out " + source).status, 0);
+  expect_error(ffr("train --algo ippo1 --base greedy --init-from " + source + tiny +
+                   " --set observation.neighbours=4 --out " + (dir_ / "fewer").string()),
+               "observes 77 values per module but this run observes 45");
+  const Outcome started = ffr("train --algo appo --base greedy --init-from " + source + tiny + " --out " +
+                              (dir_ / "curriculum").string());
+  ASSERT_EQ(started.status, 0) << started.output;
+  EXPECT_THAT(started.output, HasSubstr("initialised from " + source + ": the actor (critics fresh"));
+  std::ifstream settings(dir_ / "curriculum" / "settings.json");
+  const nlohmann::json j = nlohmann::json::parse(settings);
+  EXPECT_EQ(j["settings"]["learn"]["init_from"], source);
+  EXPECT_EQ(j["settings"]["learn"]["base"], "greedy");
+}
+
 }  // namespace

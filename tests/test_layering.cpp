@@ -1,5 +1,5 @@
 // The layers of docs/architecture.md hold: apps → analysis → {learn, plan, render} → env
-// → core, no include goes back up, and the heavy third-party libraries stay in their
+// → {core, deploy}, no include goes back up, and the heavy third-party libraries stay in their
 // layers (core sees none of them; env never sees torch, OMPL, NLopt or cairo; plan never
 // sees torch; deploy, the on-board inference header, sees nothing but the standard
 // library). Read from the source tree, so a new include that breaks the layering fails
@@ -25,7 +25,7 @@ const std::map<std::string, Layer>& layers() {
   static const std::map<std::string, Layer> all = {
       {"deploy", {{"deploy"}, {"box2d", "torch", "ompl", "nlopt", "cairo", "H5", "hdf5", "mpi", "Eigen", "nlohmann"}}},
       {"core", {{"core", "ffr"}, {"box2d", "torch", "ompl", "nlopt", "cairo", "H5", "hdf5", "mpi"}}},
-      {"env", {{"core", "env", "ffr"}, {"torch", "ompl", "nlopt", "cairo", "H5", "hdf5", "mpi"}}},
+      {"env", {{"core", "deploy", "env", "ffr"}, {"torch", "ompl", "nlopt", "cairo", "H5", "hdf5", "mpi"}}},
       {"learn", {{"core", "env", "deploy", "learn", "ffr"}, {"box2d", "ompl", "nlopt", "cairo", "H5", "hdf5", "mpi"}}},
       {"plan", {{"core", "env", "plan", "ffr"}, {"box2d", "torch", "cairo", "H5", "hdf5", "mpi"}}},
       {"render", {{"core", "env", "render", "ffr"}, {"box2d", "torch", "ompl", "nlopt", "H5", "hdf5", "mpi"}}},

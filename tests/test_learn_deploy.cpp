@@ -154,5 +154,26 @@ TEST(Deploy, WrittenFileLoadsAndRoundTrips) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(Deploy, AVersionOneFileWithoutABaseStillActs) {
+  PolicyController torch_policy(kShipped, true, 0);
+  const std::vector<unsigned char> current = exported_bytes(torch_policy);
+  // Version 1 is version 2 without the base field after the eight sizes.
+  constexpr std::size_t kBaseAt = 4 + 4 + 8 * 4;
+  std::vector<unsigned char> old(current.begin(), current.begin() + kBaseAt);
+  old.insert(old.end(), current.begin() + kBaseAt + 4, current.end() - 8);
+  old[4] = 1;
+  const std::uint64_t sum = deploy::detail::checksum(old.data(), old.size());
+  for (int b = 0; b < 8; ++b) old.push_back(static_cast<unsigned char>(sum >> (8 * b)));
+  const deploy::Policy now = loaded(current), before = loaded(old);
+  EXPECT_EQ(before.base(), 0);
+  std::vector<float> observation(static_cast<std::size_t>(now.observation_size()), 0.3f), a(3), b(3);
+  now.act(observation.data(), a.data());
+  before.act(observation.data(), b.data());
+  EXPECT_EQ(a, b);
+  old[old.size() / 2] ^= 0x40;  // a weight's bit: the version 1 checksum still guards it
+  deploy::Policy p;
+  EXPECT_EQ(p.load(old.data(), old.size()), deploy::Status::corrupt);
+}
+
 }  // namespace
 }  // namespace ffr

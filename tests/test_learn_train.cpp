@@ -12,6 +12,7 @@
 #include "learn/trainer.hpp"
 
 #include "scratch.hpp"
+#include "tiny_training.hpp"
 
 namespace {
 
@@ -20,18 +21,7 @@ namespace fs = std::filesystem;
 
 fs::path scratch(const std::string& name) { return test::scratch_dir("learn", name); }
 
-RunSettings tiny(const std::string& algo) {
-  RunSettings s;
-  s.env.task.modules = 6;
-  s.env.episode.t_max = 40;
-  s.learn.algo = algo;
-  s.learn.worlds = 2;
-  s.learn.env_threads = 1;
-  s.learn.hidden = 16;
-  s.learn.minibatch = 128;
-  s.learn.epochs = 2;
-  return s;
-}
+RunSettings tiny(const std::string& algo) { return test::tiny_training(algo); }
 
 std::vector<torch::Tensor> actor_parameters(Trainer& t) {
   std::vector<torch::Tensor> out;

@@ -37,15 +37,9 @@ def test_the_policy_describes_itself_and_acts_on_arrays_and_dicts():
     np.testing.assert_array_equal(policy.act(env.state(), deterministic=False), sampled)
 
 
-def test_an_episode_driven_from_python_scores_as_ffr_eval(tmp_path):
-    # BatchEnv's world 0 plays episode e of seed S as ffr eval's episode e does.
-    out = tmp_path / "eval"
-    subprocess.run([FFR, "eval", "--policy", POLICY, "--episodes", "2", "--seed", "3", "--deterministic",
-                    "--out", str(out)], check=True, capture_output=True)
-    with open(out / "metrics.csv") as f:
-        expected = list(csv.DictReader(f))
-    policy = ffr.load_policy(POLICY)
-    env = ffr.BatchEnv(task="r2t", worlds=1, modules=12, threads=1, seed=3)
+def _plays_the_episodes_of(policy, expected, modules, seed):
+    """Plays BatchEnv world 0's episodes with `policy`; each must end as the CSV row says."""
+    env = ffr.BatchEnv(task="r2t", worlds=1, modules=modules, threads=1, seed=seed)
     for episode, row in enumerate(expected):
         observations = env.reset(round=episode)
         while True:
@@ -55,6 +49,30 @@ def test_an_episode_driven_from_python_scores_as_ffr_eval(tmp_path):
         metrics = env.final_metrics(0)
         assert (metrics["steps"], metrics["conflicts"]) == (int(row["steps"]), int(row["conflicts"]))
         assert metrics["congruence"] == pytest.approx(float(row["congruence"]), abs=1e-3)
+
+
+def test_an_episode_driven_from_python_scores_as_ffr_eval(tmp_path):
+    # BatchEnv's world 0 plays episode e of seed S as ffr eval's episode e does.
+    out = tmp_path / "eval"
+    subprocess.run([FFR, "eval", "--policy", POLICY, "--episodes", "2", "--seed", "3", "--deterministic",
+                    "--out", str(out)], check=True, capture_output=True)
+    with open(out / "metrics.csv") as f:
+        expected = list(csv.DictReader(f))
+    _plays_the_episodes_of(ffr.load_policy(POLICY), expected, modules=12, seed=3)
+
+
+def test_an_untrained_residual_policy_plays_greedys_episodes(tmp_path):
+    # One iteration that trains only the critics leaves the residual actor at zero, so the
+    # policy is the greedy law (learn.base = greedy) and plays greedy's episodes exactly.
+    run, greedy = tmp_path / "residual", tmp_path / "greedy"
+    subprocess.run([FFR, "train", "--algo", "ippo1", "--base", "greedy", "--task", "r2t", "--modules", "6",
+                    "--steps", "1", "--set", "learn.critic_warmup=1", "--set", "learn.worlds=2",
+                    "--set", "learn.env_threads=1", "--out", str(run)], check=True, capture_output=True)
+    subprocess.run([FFR, "rollout", "--controller", "greedy", "--task", "r2t", "--modules", "6", "--episodes", "2",
+                    "--seed", "3", "--out", str(greedy)], check=True, capture_output=True)
+    with open(greedy / "metrics.csv") as f:
+        expected = list(csv.DictReader(f))
+    _plays_the_episodes_of(ffr.load_policy(str(run)), expected, modules=6, seed=3)
 
 
 def test_bad_policies_and_observations_raise_with_the_clis_message(tmp_path):

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "analysis/warm_start.hpp"
+#include "learn/policy.hpp"
 #include "learn/trainer.hpp"
 
 namespace ffr {
@@ -20,6 +21,14 @@ TrainingOutcome train_new_run(const RunSettings& settings, std::uint64_t seed, c
                               ExistingOutput existing, const std::atomic<bool>& stop, bool show_progress) {
   const OutputLock lock = claim_output_dir(dir, existing, "continue its run with ffr train --resume " + dir);
   Trainer trainer(settings, seed, dir);
+  if (const std::string& from = settings.learn.init_from; !from.empty()) {
+    const InitializedParts parts = trainer.init_from(checkpoint_path(from));
+    if (show_progress) {
+      std::fprintf(stderr, "initialised from %s: the actor%s%s\n", from.c_str(),
+                   parts.critics ? ", the critics" : " (critics fresh: another method)",
+                   parts.coordination ? ", the coordination parameters" : "");
+    }
+  }
   if (const std::string& demos = settings.learn.warm_start; !demos.empty()) {
     const CloningStats c = warm_start_from_file(trainer, demos);
     if (show_progress) {

@@ -15,8 +15,9 @@ struct TrainingOutcome {
   int iteration = 0;      ///< iterations done when it returned
 };
 
-/// Trains a new run in `dir` with `settings` and `seed`: the actor is cloned from the
-/// demonstrations settings.learn.warm_start names (when it names any), then PPO runs
+/// Trains a new run in `dir` with `settings` and `seed`: the networks start from the policy
+/// settings.learn.init_from names and the actor is cloned from the demonstrations
+/// settings.learn.warm_start names (when they name any), then PPO runs
 /// until the budget is spent or `stop` turns true. The checkpoint in `dir` is current
 /// either way. `dir` is locked while the run trains (claim_output_dir), and with
 /// ExistingOutput::refuse a folder that holds files is refused before anything is written.

@@ -1,19 +1,23 @@
 #pragma once
 // ffr's exported policy, for on-board inference: the actor's deterministic action for one
-// module from one module's observation. Header-only C++17 with no dependency beyond the
-// standard library: plain loops, and no allocation after load(). The file format (written
-// by `ffr export`, docs/deploy.md) is defined here, writer and reader side by side.
+// module from one module's observation, added to the greedy law's action for a residual
+// policy (greedy_law.hpp beside this file). Header-only C++17 with no dependency beyond
+// the standard library: plain loops, and no allocation after load(). The file format
+// (written by `ffr export`, docs/deploy.md) is defined here, writer and reader side by side.
 //
 //   ffr::deploy::Policy policy;
 //   if (policy.load_file("appo-r2t.ffrp") != ffr::deploy::Status::ok) { ... }
 //   float action[3];
 //   policy.act(observation, action);  // observation: policy.observation_size() floats
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <vector>
+
+#include "greedy_law.hpp"
 
 namespace ffr::deploy {
 
@@ -40,7 +44,8 @@ inline const char* describe(Status s) {
 }
 
 inline constexpr char kMagic[4] = {'F', 'F', 'R', 'P'};
-inline constexpr std::uint32_t kVersion = 1;
+/// Version 2 added the base controller; version 1 files (no base) are still read.
+inline constexpr std::uint32_t kVersion = 2;
 /// Sizes beyond these are refused as corrupt before anything is allocated.
 inline constexpr std::uint32_t kMaxWidth = 1u << 16;
 inline constexpr std::uint32_t kMaxLayers = 16;
@@ -56,6 +61,8 @@ struct PolicyData {
   std::uint32_t action_size = 0;
   std::uint32_t hidden = 0;  ///< units per hidden layer
   std::uint32_t layers = 0;  ///< hidden layers, each tanh(W x + b); then a linear output layer
+  std::uint32_t base = 0;    ///< 0: the network's output is the action; 1: it is added to the greedy law's
+  GreedyParameters greedy;   ///< the greedy law's constants (read and written when base is 1)
   /// The coordination input of each module the policy was trained with (APPO: its alpha_i).
   std::vector<float> coordination;
   /// Layer l's weights [out x in], row-major, then its biases [out]; layers + 1 of them.
@@ -115,14 +122,20 @@ struct Reader {
 
 }  // namespace detail
 
-/// The file's bytes for `data`: magic, version, the eight sizes, the module count, the
-/// coordination values, each layer's weights and biases, then the checksum of all before.
+/// The file's bytes for `data`: magic, version, the eight sizes, the base (and with the
+/// greedy base its five constants), the module count, the coordination values, each
+/// layer's weights and biases, then the checksum of all before.
 inline std::vector<unsigned char> serialize(const PolicyData& data) {
   std::vector<unsigned char> out(kMagic, kMagic + 4);
   detail::put_u32(out, kVersion);
   for (std::uint32_t v : {data.observation_size, data.own_size, data.neighbour_size, data.neighbours,
                           data.coordination_index, data.action_size, data.hidden, data.layers}) {
     detail::put_u32(out, v);
+  }
+  detail::put_u32(out, data.base);
+  if (data.base == 1) {
+    detail::put_floats(out, {data.greedy.v_max, data.greedy.mass, data.greedy.linear_damping, data.greedy.f_max,
+                             data.greedy.touch_distance});
   }
   detail::put_u32(out, static_cast<std::uint32_t>(data.coordination.size()));
   detail::put_floats(out, data.coordination);
@@ -140,17 +153,27 @@ inline std::vector<unsigned char> serialize(const PolicyData& data) {
 inline Status parse(const unsigned char* bytes, std::size_t size, PolicyData& data) {
   if (size < 4 || std::memcmp(bytes, kMagic, 4) != 0) return Status::not_a_policy;
   detail::Reader in{bytes + 4, bytes + size};
-  if (in.u32() != kVersion) return in.short_read ? Status::truncated : Status::unsupported_version;
+  const std::uint32_t version = in.u32();
+  if (version != 1 && version != kVersion) return in.short_read ? Status::truncated : Status::unsupported_version;
   std::uint32_t* sizes[] = {&data.observation_size, &data.own_size, &data.neighbour_size, &data.neighbours,
                             &data.coordination_index, &data.action_size, &data.hidden, &data.layers};
   for (std::uint32_t* s : sizes) *s = in.u32();
+  data.base = version >= 2 ? in.u32() : 0;
+  if (data.base > 1) return in.short_read ? Status::truncated : Status::corrupt;
+  if (data.base == 1) {
+    std::vector<float> constants;
+    if (!in.floats(constants, 5)) return Status::truncated;
+    data.greedy = {constants[0], constants[1], constants[2], constants[3], constants[4]};
+  }
   const std::uint32_t modules = in.u32();
   if (in.short_read) return Status::truncated;
   const std::uint64_t neighbour_part = std::uint64_t{data.neighbours} * data.neighbour_size;
   if (data.observation_size == 0 || data.observation_size > kMaxWidth || data.hidden == 0 ||
       data.hidden > kMaxWidth || data.action_size == 0 || data.action_size > kMaxWidth || data.layers == 0 ||
       data.layers > kMaxLayers || modules == 0 || modules > kMaxModules ||
-      data.own_size + neighbour_part != data.observation_size || data.coordination_index >= data.own_size) {
+      data.own_size + neighbour_part != data.observation_size || data.coordination_index >= data.own_size ||
+      (data.base == 1 && (data.action_size != 3 || data.own_size != obs::kOwnSize ||
+                          data.neighbour_size != obs::kNeighbourSize || !(data.greedy.f_max > 0.0f)))) {
     return Status::corrupt;
   }
   if (!in.floats(data.coordination, modules)) return Status::truncated;
@@ -218,8 +241,9 @@ class Policy {
   float coordination(int module) const { return data_.coordination[static_cast<std::size_t>(module)]; }
   int coordination_index() const { return static_cast<int>(data_.coordination_index); }
 
-  /// The deterministic action: the actor's mean, clipped to [-1, 1] as the module executes
-  /// it. `observation` holds observation_size() floats, `action` receives action_size().
+  /// The deterministic action: the actor's mean (plus the greedy law's action for a
+  /// residual policy), clipped to [-1, 1] as the module executes it. `observation` holds
+  /// observation_size() floats, `action` receives action_size().
   void act(const float* observation, float* action) const {
     const float* in = observation;
     std::size_t inputs = data_.observation_size;
@@ -235,15 +259,23 @@ class Policy {
         const float x = in[k];
         for (std::size_t o = 0; o < outputs; ++o) target[o] += column[o] * x;
       }
-      for (std::size_t o = 0; o < outputs; ++o) {
-        const float sum = target[o];
-        target[o] = last ? (sum < -1.0f ? -1.0f : (sum > 1.0f ? 1.0f : sum)) : std::tanh(sum);
+      if (!last) {
+        for (std::size_t o = 0; o < outputs; ++o) target[o] = std::tanh(target[o]);
       }
       in = target;
       inputs = outputs;
       out = out == scratch_a_.data() ? scratch_b_.data() : scratch_a_.data();
     }
+    if (data_.base == 1) {
+      const float correction[3] = {action[0], action[1], action[2]};
+      residual_action(observation, data_.neighbours, data_.greedy, correction, action);
+      return;
+    }
+    for (std::size_t o = 0; o < data_.action_size; ++o) action[o] = std::clamp(action[o], -1.0f, 1.0f);
   }
+
+  /// 0: the network acts alone; 1: its output corrects the greedy law's action.
+  int base() const { return static_cast<int>(data_.base); }
 
  private:
   PolicyData data_;  ///< as parsed, but each layer's weights input-major: [in x out]

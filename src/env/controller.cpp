@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "env/base_controller.hpp"
 #include "env/env.hpp"
 
 namespace ffr {
@@ -34,30 +35,13 @@ constexpr std::array<std::string_view, 3> kControllerNames = {"greedy", "random"
 }  // namespace
 
 void GreedyController::act(const Env& env, std::span<float> actions) {
-  const auto& w = env.settings().world;
-  const Task& task = env.task();
-  const auto parents = env.parents();
-  const double gain = 2.0;      // 1/s: desired speed falls linearly inside 1/gain of the goal
-  const double tracking = 4.0;  // 1/s: velocity error feedback
+  const deploy::GreedyParameters law = greedy_parameters(env.settings().world);
+  const auto neighbours = static_cast<std::size_t>(env.settings().observation.neighbours);
+  const std::span<const float> observations = env.observations();
+  const std::size_t size = observations.size() / static_cast<std::size_t>(env.size());
   for (int i = 0; i < env.size(); ++i) {
-    const Vec2 to_goal = task.goal[i] - env.positions()[i];
-    const double distance = to_goal.norm();
-    const Vec2 desired = distance > 1e-9 ? Vec2(to_goal * (std::min(w.v_max, gain * distance) / distance))
-                                         : Vec2::Zero();
-    // Feed-forward against the ground damping plus feedback on the velocity error.
-    const Vec2 force = w.mass * (w.linear_damping * desired + tracking * (desired - env.velocities()[i]));
-    actions[3 * i] = static_cast<float>(std::clamp(force.x() / w.f_max, -1.0, 1.0));
-    actions[3 * i + 1] = static_cast<float>(std::clamp(force.y() / w.f_max, -1.0, 1.0));
-
-    const int target_parent = task.target_parent[i];
-    const bool has_children = std::find(parents.begin(), parents.end(), i) != parents.end();
-    float link = 0.0f;
-    if (target_parent >= 0 && parents[i] != target_parent && env.touching(i, target_parent)) {
-      link = 1.0f;
-    } else if (parents[i] >= 0 && parents[i] != target_parent && !has_children) {
-      link = -1.0f;  // a leaf on the wrong parent lets go: no disintegration
-    }
-    actions[3 * i + 2] = link;
+    deploy::greedy_action(observations.data() + static_cast<std::size_t>(i) * size, neighbours, law,
+                          actions.data() + static_cast<std::size_t>(i) * Env::kActionSize);
   }
 }
 

@@ -40,8 +40,9 @@ struct EpisodeHooks {
 void run_episode(Env& env, Controller& controller, std::uint64_t seed, std::span<float> actions,
                  const EpisodeHooks& hooks = {});
 
-/// Scripted baseline: drive towards the goal with a speed profile that stops on it,
-/// latch (or switch) onto the target parent when touching it. Needs no learning.
+/// Scripted baseline: each module acts by the greedy law (deploy/greedy_law.hpp) of its own
+/// observation: drive towards the goal with a speed profile that stops on it, latch (or
+/// switch) onto the target parent when touching it. Needs no learning.
 class GreedyController final : public Controller {
  public:
   void act(const Env& env, std::span<float> actions) override;

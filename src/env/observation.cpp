@@ -65,12 +65,12 @@ void write_observations(const SensedState& state, const ObservationSettings& set
     for (int slot = 0; slot < found; ++slot) {
       const int j = nearest[slot];
       const int base = obs::kOwnSize + slot * obs::kNeighbourSize;
-      put(row, base, state.positions[j] - p);
-      put(row, base + 2, state.velocities[j] - state.velocities[i]);
-      row[base + 4] = flag(parent == j);
-      row[base + 5] = flag(state.parents[j] == i);
-      row[base + 6] = flag(target_parent == j);
-      row[base + 7] = 1.0f;
+      put(row, base + obs::kSlotPosition, state.positions[j] - p);
+      put(row, base + obs::kSlotVelocity, state.velocities[j] - state.velocities[i]);
+      row[base + obs::kSlotIsParent] = flag(parent == j);
+      row[base + obs::kSlotIsChild] = flag(state.parents[j] == i);
+      row[base + obs::kSlotIsTargetParent] = flag(target_parent == j);
+      row[base + obs::kSlotPresent] = 1.0f;
     }
   }
 }

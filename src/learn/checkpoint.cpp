@@ -151,4 +151,45 @@ CheckpointLearner load_checkpoint_learner(const std::string& path, const Checkpo
   return loaded;
 }
 
+InitializedParts init_from_checkpoint(const std::string& path, const RunSettings& settings, Method& method,
+                                      int modules, int observation_size, PpoLearner& learner) {
+  torch::serialize::InputArchive archive;
+  const CheckpointInfo info = read_checkpoint(path, archive);
+  const RunSettings source = run_settings_from_json(info.settings);
+  const LearnSettings &from = source.learn, &to = settings.learn;
+  if (info.observation_size != observation_size) {
+    throw Error("learn.init_from '" + path + "' observes " + std::to_string(info.observation_size) +
+                " values per module but this run observes " + std::to_string(observation_size) +
+                " (observation.neighbours must match)");
+  }
+  if (from.hidden != to.hidden || from.layers != to.layers) {
+    throw Error("learn.init_from '" + path + "' has " + std::to_string(from.layers) + " hidden layers of " +
+                std::to_string(from.hidden) + " units but this run has " + std::to_string(to.layers) + " of " +
+                std::to_string(to.hidden) + " (learn.layers and learn.hidden must match)");
+  }
+  if (from.base != to.base) {
+    throw Error("learn.init_from '" + path + "' was trained with learn.base = " + from.base + " but this run has " +
+                to.base + ": a correction and an action are not interchangeable");
+  }
+  const CheckpointLearner loaded = load_checkpoint_learner(path, info, source, archive);
+  torch::NoGradGuard no_grad;
+  const auto copy = [](const std::vector<torch::Tensor>& values, std::vector<torch::Tensor> into) {
+    for (std::size_t k = 0; k < values.size(); ++k) into[k].copy_(values[k]);
+  };
+  copy(loaded.learner->actor()->parameters(), learner.actor()->parameters());
+  InitializedParts parts;
+  parts.critics = loaded.method->critics().size() == method.critics().size() &&
+                  loaded.method->critic_input_size(observation_size) == method.critic_input_size(observation_size);
+  if (parts.critics) {
+    for (std::size_t k = 0; k < learner.critics().size(); ++k) {
+      copy(loaded.learner->critics()[k]->parameters(), learner.critics()[k]->parameters());
+      learner.normalizers()[k].load_state(loaded.learner->normalizers()[k].state());
+    }
+  }
+  auto target = method.coordination_parameters();
+  parts.coordination = parts.critics && from.algo == to.algo && info.modules == modules && !target.empty();
+  if (parts.coordination) copy(loaded.method->coordination_parameters(), target);
+  return parts;
+}
+
 }  // namespace ffr

@@ -42,4 +42,19 @@ struct CheckpointLearner {
 CheckpointLearner load_checkpoint_learner(const std::string& path, const CheckpointInfo& info,
                                           const RunSettings& settings, torch::serialize::InputArchive& archive);
 
+/// What init_from_checkpoint copied into a new run's learner.
+struct InitializedParts {
+  bool critics = false;       ///< the critics and their value normalisers
+  bool coordination = false;  ///< the method's coordination parameters (APPO's beta, CoPO's LCF)
+};
+
+/// Starts `learner` (a new run's, of `method` on `modules` modules with `settings`) from the
+/// trained policy at `path` (learn.init_from): its actor always; its critics and value
+/// normalisers when the source's method has critics of the same count and input size;
+/// its coordination parameters when the algorithm and the module count are also the same.
+/// Throws Error naming both sizes when the observation layouts differ, and naming both
+/// bases when learn.base differs.
+InitializedParts init_from_checkpoint(const std::string& path, const RunSettings& settings, Method& method,
+                                      int modules, int observation_size, PpoLearner& learner);
+
 }  // namespace ffr

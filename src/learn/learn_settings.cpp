@@ -15,6 +15,7 @@ struct LearnSettingsFields {
     auto& l = s.learn;
     visit("learn", "algo", l.algo);
     visit("learn", "alpha", l.alpha);
+    visit("learn", "base", l.base);
     visit("learn", "steps", l.steps);
     visit("learn", "worlds", l.worlds);
     visit("learn", "env_threads", l.env_threads);
@@ -23,6 +24,12 @@ struct LearnSettingsFields {
     visit("learn", "layers", l.layers);
     visit("learn", "log_std_init", l.log_std_init);
     visit("learn", "link_log_std_init", l.link_log_std_init);
+    visit("learn", "residual_log_std_init", l.residual_log_std_init);
+    visit("learn", "residual_link_log_std_init", l.residual_link_log_std_init);
+    visit("learn", "critic_warmup", l.critic_warmup);
+    visit("learn", "log_std_decay_steps", l.log_std_decay_steps);
+    visit("learn", "log_std_final", l.log_std_final);
+    visit("learn", "init_from", l.init_from);
     visit("learn", "lr", l.lr);
     visit("learn", "adam_eps", l.adam_eps);
     visit("learn", "gamma", l.gamma);
@@ -64,6 +71,12 @@ Algorithm parse_algorithm(const std::string& name) {
   throw Error("unknown algorithm '" + name + "' (use appo, ippo1, ippo2, mfppo, copo or fixed-alpha)");
 }
 
+BaseController parse_base_controller(const std::string& name) {
+  if (name == "none") return BaseController::none;
+  if (name == "greedy") return BaseController::greedy;
+  throw Error("setting 'learn.base' = '" + name + "' is unknown: use none or greedy");
+}
+
 MetaEstimator parse_meta_estimator(const std::string& name) {
   if (name == "auto") return MetaEstimator::automatic;
   if (name == "copo") return MetaEstimator::copo;
@@ -74,6 +87,14 @@ MetaEstimator parse_meta_estimator(const std::string& name) {
 void validate(const LearnSettings& s) {
   parse_algorithm(s.algo);
   parse_meta_estimator(s.meta_estimator);
+  parse_base_controller(s.base);
+  require(s.critic_warmup >= 0, "critic_warmup", "must be >= 0", s.critic_warmup);
+  require(s.log_std_decay_steps >= 0, "log_std_decay_steps", "must be >= 0", static_cast<double>(s.log_std_decay_steps));
+  require(s.log_std_final >= -20 && s.log_std_final <= 2, "log_std_final", "must be in [-20, 2]", s.log_std_final);
+  if (!s.warm_start.empty() && s.base != "none") {
+    throw Error("setting 'learn.warm_start' clones absolute actions and cannot start a residual policy "
+                "(learn.base = " + s.base + "): use one or the other");
+  }
   require(s.alpha >= -1 && s.alpha <= 1, "alpha", "must be in [-1, 1]", s.alpha);
   require(s.steps >= 1, "steps", "must be >= 1", static_cast<double>(s.steps));
   require(s.worlds >= 1 && s.worlds <= 4096, "worlds", "must be in [1, 4096]", s.worlds);

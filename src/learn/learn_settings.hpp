@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "env/base_controller.hpp"
 #include "env/settings.hpp"
 
 namespace ffr {
@@ -12,6 +13,10 @@ namespace ffr {
 /// provenance of each (CoPO, MAPPO practice) and what was measured here.
 struct LearnSettings {
   std::string algo = "appo";  ///< appo | ippo1 | ippo2 | mfppo | copo | fixed-alpha
+  /// none | greedy: what the policy's output is added to before it is sent (SPEC §8,
+  /// residual control). With greedy the actor's output layer starts at zero, so an
+  /// untrained policy acts exactly as the greedy controller.
+  std::string base = "none";
   double alpha = 0.0;         ///< the frozen alpha of fixed-alpha, in [-1, 1]
   std::int64_t steps = 2'000'000;  ///< budget in agent-steps
   int worlds = 16;            ///< environments stepped together
@@ -23,6 +28,25 @@ struct LearnSettings {
   /// Link component: small, so that an untrained policy mostly holds (|delta| <= 0.5)
   /// instead of latching and releasing at random every step.
   double link_log_std_init = -1.5;
+  /// With learn.base = greedy, these replace the two above: the correction's noise starts
+  /// small, and the link's smallest, since a link output beyond ±0.5 on top of the base's
+  /// hold (0) latches or releases.
+  double residual_log_std_init = -1.5;
+  double residual_link_log_std_init = -2.5;
+  /// A ceiling on the log-std that falls linearly from each component's initial log-std
+  /// to log_std_final over this many agent-steps, then stays there (0: no schedule, the
+  /// log-std is free). The policy may still lower its noise faster; it cannot keep more.
+  std::int64_t log_std_decay_steps = 0;
+  double log_std_final = -2.5;
+  /// Iterations at the start of a run in which only the critics learn (the actor and the
+  /// coordination parameters stay frozen): a critic warmed up on the base's returns before
+  /// the actor moves.
+  int critic_warmup = 0;
+  /// A run folder or checkpoint whose trained networks start this run ("" for none): the
+  /// actor always, the critics and value normalisers when the method's critics match, the
+  /// coordination parameters when the method and the module count match. Any N or task
+  /// with the same observation layout.
+  std::string init_from;
   double lr = 3e-4;
   double adam_eps = 1e-5;
   double gamma = 0.99;
@@ -62,6 +86,9 @@ struct RunSettings {
 enum class Algorithm { appo, ippo1, ippo2, mfppo, copo, fixed_alpha };
 /// learn.algo's algorithm; throws Error naming the setting and the choices on an unknown name.
 Algorithm parse_algorithm(const std::string& name);
+
+/// learn.base's base controller; throws Error naming the setting on an unknown name.
+BaseController parse_base_controller(const std::string& name);
 
 /// The estimator of the meta step, learn.meta_estimator (automatic: the method's own).
 enum class MetaEstimator { automatic, copo, exact };

@@ -34,8 +34,9 @@ MlpImpl::MlpImpl(int inputs, int outputs, int hidden, int layers, double out_gai
 
 torch::Tensor MlpImpl::forward(const torch::Tensor& x) { return net_->forward(x); }
 
-ActorImpl::ActorImpl(int observation_size, int hidden, int layers, const std::vector<double>& log_std_init)
-    : mean_(observation_size, static_cast<int>(log_std_init.size()), hidden, layers, 0.01),
+ActorImpl::ActorImpl(int observation_size, int hidden, int layers, const std::vector<double>& log_std_init,
+                     double out_gain)
+    : mean_(observation_size, static_cast<int>(log_std_init.size()), hidden, layers, out_gain),
       log_std_(register_parameter("log_std", torch::tensor(log_std_init, torch::kFloat))) {
   register_module("mean", mean_);
 }

@@ -27,8 +27,11 @@ TORCH_MODULE(Mlp);
 /// whose log-std is a free, state-independent parameter (SPEC §8).
 class ActorImpl : public torch::nn::Module {
  public:
-  /// `log_std_init` holds one initial log-std per action component.
-  ActorImpl(int observation_size, int hidden, int layers, const std::vector<double>& log_std_init);
+  /// `log_std_init` holds one initial log-std per action component; `out_gain` scales the
+  /// output layer's initial weights (0: the mean starts at exactly zero, as a residual
+  /// correction does).
+  ActorImpl(int observation_size, int hidden, int layers, const std::vector<double>& log_std_init,
+            double out_gain = 0.01);
   torch::Tensor mean(const torch::Tensor& obs) { return mean_->forward(obs); }
   const Mlp& mean_network() const { return mean_; }
   const torch::Tensor& log_std() const { return log_std_; }

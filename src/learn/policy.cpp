@@ -22,6 +22,7 @@ PolicyController::PolicyController(const std::string& path, bool deterministic, 
   torch::serialize::InputArchive archive;
   info_ = read_checkpoint(file, archive);
   settings_ = run_settings_from_json(info_.settings);
+  action_map_ = ActionMap(parse_base_controller(settings_.learn.base), settings_.env);
   if (observation_size > 0 && observation_size != info_.observation_size) {
     throw Error("policy '" + file + "' was trained with observation size " + std::to_string(info_.observation_size) +
                 " but this task's settings give " + std::to_string(observation_size) +
@@ -58,14 +59,15 @@ void PolicyController::act(std::span<const float> observations, bool determinist
   const std::span<const float> mu(mean.data_ptr<float>(), static_cast<std::size_t>(mean.numel()));
   constexpr std::size_t kAct = Env::kActionSize;
   if (deterministic) {
-    for (std::size_t k = 0; k < mu.size(); ++k) actions[k] = std::clamp(mu[k], -1.0f, 1.0f);
+    action_map_.apply(observations, mu, actions);
     return;
   }
   const std::span<const float> log_std(learner_->actor()->log_std().data_ptr<float>(), kAct);
-  std::array<float, kAct> raw;
+  std::array<float, kAct> clipped;
   for (std::size_t i = 0; i < mu.size() / kAct; ++i) {
-    sample_gaussian(mu.subspan(i * kAct, kAct), log_std, rng_, raw, actions.subspan(i * kAct, kAct));
+    sample_gaussian(mu.subspan(i * kAct, kAct), log_std, rng_, actions.subspan(i * kAct, kAct), clipped);
   }
+  action_map_.apply(observations, actions, actions);
 }
 
 }  // namespace ffr

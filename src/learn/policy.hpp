@@ -21,7 +21,8 @@ class PolicyController final : public Controller {
   void begin_episode(Env& env, std::uint64_t seed) override;
   void act(const Env& env, std::span<float> actions) override;
   /// Actions (rows x 3) for `observations` (rows x observation size, each with its
-  /// coordination input in place): the clipped mean when deterministic, else a sample.
+  /// coordination input in place): the mean when deterministic, else a sample; added to
+  /// the policy's base action (learn.base) and clipped to [-1, 1].
   void act(std::span<const float> observations, bool deterministic, std::span<float> actions);
 
   const CheckpointInfo& info() const { return info_; }
@@ -35,6 +36,7 @@ class PolicyController final : public Controller {
   RunSettings settings_;
   std::unique_ptr<Method> method_;
   std::unique_ptr<PpoLearner> learner_;
+  ActionMap action_map_{BaseController::none, EnvSettings{}};
   bool deterministic_;
   Rng rng_;
   std::vector<float> coordination_, noise_;

@@ -18,9 +18,15 @@ void copy_parameters(const torch::nn::Module& from, torch::nn::Module& to) {
   for (std::size_t k = 0; k < source.size(); ++k) target[k].copy_(source[k]);
 }
 
+bool residual(const LearnSettings& s) { return parse_base_controller(s.base) != BaseController::none; }
+
 std::vector<double> initial_log_std(const LearnSettings& s) {
+  if (residual(s)) return {s.residual_log_std_init, s.residual_log_std_init, s.residual_link_log_std_init};
   return {s.log_std_init, s.log_std_init, s.link_log_std_init};
 }
+
+/// A residual correction starts at exactly zero, so the untrained policy is its base.
+double actor_out_gain(const LearnSettings& s) { return residual(s) ? 0.0 : 0.01; }
 
 /// Calls fn(indices) for every minibatch of `epochs` shuffled passes over n samples.
 template <class Fn>
@@ -65,7 +71,8 @@ PpoLearner::PpoLearner(const LearnSettings& settings, Method& method, int observ
     : s_(settings),
       method_(method),
       exact_meta_gradient_(exact_meta_gradient(parse_meta_estimator(settings.meta_estimator), method)),
-      actor_(observation_size, settings.hidden, settings.layers, initial_log_std(settings)) {
+      actor_(observation_size, settings.hidden, settings.layers, initial_log_std(settings),
+             actor_out_gain(settings)) {
   for (std::size_t k = 0; k < method.critics().size(); ++k) {
     critics_.emplace_back(critic_input_size, 1, settings.hidden, settings.layers, 1.0);
     normalizers_.emplace_back();
@@ -96,7 +103,7 @@ torch::Tensor PpoLearner::values(const torch::Tensor& critic_input) {
   return torch::stack(values);
 }
 
-nlohmann::json PpoLearner::update(const SampleBatch& b, Rng& rng, const CloningTerm& cloning) {
+nlohmann::json PpoLearner::update(const SampleBatch& b, Rng& rng, const CloningTerm& cloning, bool train_actor) {
   const long n = b.size();
   const int heads = static_cast<int>(critics_.size());
   Standardized policy_advantage;
@@ -134,9 +141,10 @@ nlohmann::json PpoLearner::update(const SampleBatch& b, Rng& rng, const CloningT
       const torch::Tensor v_clipped = v_old + (v - v_old).clamp(-s_.value_clip, s_.value_clip);
       value_loss = value_loss + torch::max((v - target).pow(2), (v_clipped - target).pow(2)).mean();
     }
-    torch::Tensor loss =
-        policy_loss + s_.value_coef * value_loss - s_.entropy_coef * gaussian_entropy(actor_->log_std());
-    if (cloning.weight > 0) {
+    torch::Tensor loss = s_.value_coef * value_loss;
+    // A frozen actor gets no gradient at all, so Adam leaves it (and its moments) as they are.
+    if (train_actor) loss = loss + policy_loss - s_.entropy_coef * gaussian_entropy(actor_->log_std());
+    if (train_actor && cloning.weight > 0) {
       const long rows = cloning.demos->observations.size(0);
       std::vector<long> picked(static_cast<std::size_t>(idx.size(0)));
       for (long& row : picked) row = static_cast<long>(rng() % static_cast<std::uint64_t>(rows));
@@ -162,7 +170,7 @@ nlohmann::json PpoLearner::update(const SampleBatch& b, Rng& rng, const CloningT
                           {"clip_fraction", clipped_sum / minibatches},
                           {"log_std", actor_->log_std().mean().item<double>()}};
   const int global = method_.global_critic();
-  if (meta_optimizer_ && s_.meta_epochs > 0 && global >= 0) {
+  if (train_actor && meta_optimizer_ && s_.meta_epochs > 0 && global >= 0) {
     stats.update(meta_step(b, policy_advantage, standardize(b.advantages[global]).values, old_actor, rng));
   }
   return stats;
@@ -202,6 +210,18 @@ nlohmann::json PpoLearner::meta_step(const SampleBatch& b, const Standardized& p
     ++minibatches;
   });
   return {{"meta_weight", minibatches > 0 ? weight_sum / minibatches : 0.0}};
+}
+
+void PpoLearner::apply_log_std_schedule(std::int64_t agent_steps) {
+  if (s_.log_std_decay_steps <= 0) return;
+  const double progress = std::min(1.0, static_cast<double>(agent_steps) / static_cast<double>(s_.log_std_decay_steps));
+  std::vector<float> ceiling;
+  for (const double start : initial_log_std(s_)) {
+    ceiling.push_back(static_cast<float>(start + (std::min(start, s_.log_std_final) - start) * progress));
+  }
+  torch::NoGradGuard no_grad;
+  torch::Tensor log_std = actor_->log_std();
+  log_std.clamp_max_(torch::tensor(ceiling));
 }
 
 void PpoLearner::save(torch::serialize::OutputArchive& archive) const {

@@ -43,7 +43,13 @@ class PpoLearner {
   torch::Tensor values(const torch::Tensor& critic_input);
 
   /// PPO epochs then, for methods that have one, the meta step. Returns loss figures.
-  nlohmann::json update(const SampleBatch& batch, Rng& rng, const CloningTerm& cloning = {});
+  /// Without `train_actor` only the critics learn (learn.critic_warmup): the actor and the
+  /// coordination parameters stay as they are.
+  nlohmann::json update(const SampleBatch& batch, Rng& rng, const CloningTerm& cloning = {}, bool train_actor = true);
+
+  /// Caps the log-std at the schedule of learn.log_std_decay_steps after `agent_steps`
+  /// (nothing when there is no schedule).
+  void apply_log_std_schedule(std::int64_t agent_steps);
 
   void save(torch::serialize::OutputArchive& archive) const;
   void load(torch::serialize::InputArchive& archive);

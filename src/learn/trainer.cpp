@@ -77,7 +77,11 @@ struct Trainer::Buffers {
 };
 
 Trainer::Trainer(const RunSettings& settings, std::uint64_t seed, std::string dir)
-    : settings_(settings), seed_(seed), dir_(std::move(dir)), rng_(mix_seed(seed ^ 0x7ea1ULL)) {
+    : settings_(settings),
+      seed_(seed),
+      dir_(std::move(dir)),
+      action_map_(parse_base_controller(settings.learn.base), settings.env),
+      rng_(mix_seed(seed ^ 0x7ea1ULL)) {
   validate(settings_.env);
   validate(settings_.learn);
   configure_threads(settings_.learn.torch_threads);
@@ -147,6 +151,11 @@ void Trainer::set_demonstrations(Demonstrations demos) {
   demos_ = std::move(demos);
 }
 
+InitializedParts Trainer::init_from(const std::string& path) {
+  if (iteration_ > 0) throw Error("learn.init_from starts a run; it comes before the first iteration");
+  return init_from_checkpoint(path, settings_, *method_, task_->size(), env_->observation_size(), *learner_);
+}
+
 CloningStats Trainer::warm_start(Demonstrations demos) {
   if (iteration_ > 0) throw Error("a warm start comes before the first iteration");
   set_demonstrations(std::move(demos));
@@ -202,11 +211,14 @@ nlohmann::json Trainer::iterate() {
   const LearnSettings& l = settings_.learn;
   const double bc_weight =
       demos_.observations.defined() ? cloning_weight(l.warm_start_bc_coef, l.warm_start_bc_steps, agent_steps_) : 0.0;
-  row.update(learner_->update(batch, rng_, {&demos_, bc_weight}));
+  const bool train_actor = iteration_ >= l.critic_warmup;
+  row.update(learner_->update(batch, rng_, {&demos_, bc_weight}, train_actor));
   row["bc_weight"] = bc_weight;
   row.update(method_->stats());
   ++iteration_;
   agent_steps_ += static_cast<std::int64_t>(keep.size());
+  learner_->apply_log_std_schedule(agent_steps_);
+  row["log_std"] = learner_->actor()->log_std().mean().item<double>();
   elapsed_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   row["iteration"] = iteration_;
   row["agent_steps"] = agent_steps_;
@@ -229,9 +241,11 @@ void Trainer::collect(Buffers& buf, nlohmann::json& row) {
   if (method_->critic_input_reads_actions()) {
     // The bootstrap state's neighbours have not acted yet; their mean action there is the
     // policy's mean action, so the critic sees an input like those it was trained on.
-    const torch::Tensor mean = policy_mean(buf, t).clamp(-1, 1).contiguous();
-    std::copy(mean.data_ptr<float>(), mean.data_ptr<float>() + mean.numel(),
-              buf.clipped.begin() + static_cast<std::ptrdiff_t>(t) * buf.agents * kAct);
+    const torch::Tensor mean = policy_mean(buf, t);
+    const std::size_t first = static_cast<std::size_t>(t) * buf.agents;
+    action_map_.apply(std::span(buf.observations).subspan(first * buf.obs, static_cast<std::size_t>(buf.agents) * buf.obs),
+                      std::span<const float>(mean.data_ptr<float>(), static_cast<std::size_t>(mean.numel())),
+                      std::span(buf.clipped).subspan(first * kAct, static_cast<std::size_t>(buf.agents) * kAct));
   }
   write_critic_inputs(buf, t);
   summarise_rollout(buf, t, row);
@@ -289,6 +303,11 @@ void Trainer::sample_actions(Buffers& buf, int t) {
         sample_gaussian(mu.subspan(static_cast<std::size_t>(k) * kAct, kAct), log_std, rng_,
                         std::span(buf.raw).subspan(at, kAct), std::span(buf.clipped).subspan(at, kAct)));
   }
+  // What the modules execute is the base's action plus the raw sample, clipped; the
+  // log-prob stays the policy's own, on the raw sample (SPEC §8).
+  const std::size_t rows = static_cast<std::size_t>(a);
+  action_map_.apply(std::span(buf.observations).subspan(static_cast<std::size_t>(t) * rows * buf.obs, rows * buf.obs),
+                    std::span(buf.raw).subspan(first, rows * kAct), std::span(buf.clipped).subspan(first, rows * kAct));
 }
 
 void Trainer::step_worlds(Buffers& buf, int t) {

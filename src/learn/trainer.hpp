@@ -9,6 +9,7 @@
 #include "env/batch_env.hpp"
 #include "env/task.hpp"
 #include "learn/behaviour_cloning.hpp"
+#include "learn/checkpoint.hpp"
 #include "learn/learn_settings.hpp"
 #include "learn/method.hpp"
 #include "learn/ppo.hpp"
@@ -35,6 +36,9 @@ class Trainer {
   /// the demonstrations for the decaying cloning term. Throws Error when their observation
   /// size is not the task's.
   CloningStats warm_start(Demonstrations demos);
+  /// Starts the networks from the trained policy at `path` before the first iteration
+  /// (learn.init_from; init_from_checkpoint says what is copied).
+  InitializedParts init_from(const std::string& path);
   /// The demonstrations of the cloning term alone (a resumed run: the clone is in its
   /// checkpoint, the demonstrations are not).
   void set_demonstrations(Demonstrations demos);
@@ -73,6 +77,7 @@ class Trainer {
   std::unique_ptr<BatchEnv> env_;
   std::unique_ptr<PpoLearner> learner_;
   std::unique_ptr<Buffers> buffers_;
+  ActionMap action_map_;  ///< the policy's output to the executed action (learn.base)
   Rng rng_;
   int iteration_ = 0;
   std::int64_t agent_steps_ = 0;

@@ -1,0 +1,73 @@
+#pragma once
+// The greedy law: the scripted controller's action for one module, computed from that
+// module's own observation alone. It is the one copy of the law: the simulator's
+// GreedyController, the learner's residual base (learn.base = greedy, SPEC §8), the Python
+// policy and the exported on-board policy all call it, so a residual policy runs on-board
+// with nothing else. Header-only C++17, standard library only.
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+
+#include "observation_layout.hpp"
+
+namespace ffr::deploy {
+
+/// The physical constants the law needs (SPEC §1), as the world settings give them.
+struct GreedyParameters {
+  float v_max = 1.0f;            ///< speed cap
+  float mass = 1.0f;             ///< module mass
+  float linear_damping = 2.0f;   ///< ground friction as linear damping, 1/s
+  float f_max = 6.07f;           ///< motor force cap
+  float touch_distance = 1.05f;  ///< centre distance that counts as touching: 2r + c_tol
+};
+
+/// 1/s: the desired speed falls linearly inside 1/kGreedyGain of the goal, so it stops there.
+inline constexpr double kGreedyGain = 2.0;
+/// 1/s: feedback on the velocity error.
+inline constexpr double kGreedyTracking = 4.0;
+
+/// Writes the greedy action (sigma_1, sigma_2, delta_link) for one observation with
+/// `neighbours` slots: drive towards the goal with a speed profile that stops on it (feed-
+/// forward against the ground damping plus velocity feedback); latch, or switch, onto the
+/// target parent when touching it; a leaf latched to another module lets go (a leaf's
+/// release is no disintegration). Children are seen through the neighbour slots' flags.
+inline void greedy_action(const float* observation, std::size_t neighbours, const GreedyParameters& p,
+                          float* action) {
+  const double gx = observation[obs::kGoal], gy = observation[obs::kGoal + 1];
+  const double distance = std::sqrt(gx * gx + gy * gy);
+  const double speed = distance > 1e-9 ? std::min(static_cast<double>(p.v_max), kGreedyGain * distance) / distance : 0.0;
+  const double velocity[2] = {observation[obs::kVelocity], observation[obs::kVelocity + 1]};
+  const double desired[2] = {gx * speed, gy * speed};
+  for (int c = 0; c < 2; ++c) {
+    const double force = p.mass * (p.linear_damping * desired[c] + kGreedyTracking * (desired[c] - velocity[c]));
+    action[c] = static_cast<float>(std::clamp(force / p.f_max, -1.0, 1.0));
+  }
+
+  const bool latched = observation[obs::kLatched] > 0.5f;
+  const bool parent_is_target = observation[obs::kParentIsTarget] > 0.5f;
+  const double tx = observation[obs::kTargetParent], ty = observation[obs::kTargetParent + 1];
+  const bool touches_target_parent = observation[obs::kTargetParentNear] > 0.5f &&
+                                     std::sqrt(tx * tx + ty * ty) <= static_cast<double>(p.touch_distance);
+  bool has_children = false;
+  for (std::size_t s = 0; s < neighbours; ++s) {
+    has_children = has_children || observation[obs::kOwnSize + s * obs::kNeighbourSize + obs::kSlotIsChild] > 0.5f;
+  }
+  float link = 0.0f;
+  if (touches_target_parent && !parent_is_target) {
+    link = 1.0f;
+  } else if (latched && !parent_is_target && !has_children) {
+    link = -1.0f;
+  }
+  action[2] = link;
+}
+
+/// The action a residual policy sends: clip(greedy(observation) + correction, -1, 1),
+/// component by component, for the three action components.
+inline void residual_action(const float* observation, std::size_t neighbours, const GreedyParameters& p,
+                            const float* correction, float* action) {
+  float base[3];
+  greedy_action(observation, neighbours, p, base);
+  for (int c = 0; c < 3; ++c) action[c] = std::clamp(base[c] + correction[c], -1.0f, 1.0f);
+}
+
+}  // namespace ffr::deploy

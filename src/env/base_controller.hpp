@@ -1,0 +1,34 @@
+#pragma once
+#include <span>
+
+#include "deploy/greedy_law.hpp"
+#include "env/settings.hpp"
+
+namespace ffr {
+
+/// What a policy's output is added to before it is sent (learn.base, SPEC §8): nothing,
+/// or the greedy law of the module's own observation (residual control).
+enum class BaseController { none, greedy };
+
+/// The greedy law's constants for these world settings.
+deploy::GreedyParameters greedy_parameters(const WorldSettings& world);
+
+/// Maps a policy's outputs to the actions the modules execute, row by row:
+/// clip(base(observation) + output, -1, 1). One instance per set of settings; act() keeps
+/// no state, so it is shared freely.
+class ActionMap {
+ public:
+  ActionMap(BaseController base, const EnvSettings& settings);
+  /// `observations`: rows x observation size; `outputs` and `actions`: rows x 3. `actions`
+  /// may be `outputs` itself.
+  void apply(std::span<const float> observations, std::span<const float> outputs, std::span<float> actions) const;
+  BaseController base() const { return base_; }
+
+ private:
+  BaseController base_;
+  deploy::GreedyParameters greedy_;
+  std::size_t neighbours_;
+  std::size_t observation_size_;
+};
+
+}  // namespace ffr

@@ -1,0 +1,123 @@
+// The greedy law (deploy/greedy_law.hpp) against hand-computed actions, and the
+// GreedyController that drives every module by it still builds the shapes.
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <vector>
+
+#include "deploy/greedy_law.hpp"
+#include "env/base_controller.hpp"
+#include "env/controller.hpp"
+#include "env/env.hpp"
+#include "env/observation.hpp"
+#include "env/rollout.hpp"
+#include "env/task.hpp"
+
+namespace ffr {
+namespace {
+
+constexpr std::size_t kSlots = 8;
+
+/// A free module's observation with every neighbour slot empty.
+std::vector<float> observation(float goal_x, float goal_y, float vx, float vy) {
+  std::vector<float> o(obs::kOwnSize + kSlots * obs::kNeighbourSize, 0.0f);
+  o[obs::kGoal] = goal_x;
+  o[obs::kGoal + 1] = goal_y;
+  o[obs::kVelocity] = vx;
+  o[obs::kVelocity + 1] = vy;
+  return o;
+}
+
+std::vector<float> act(const std::vector<float>& o) {
+  std::vector<float> a(3);
+  deploy::greedy_action(o.data(), kSlots, deploy::GreedyParameters{}, a.data());
+  return a;
+}
+
+TEST(GreedyLaw, FarFromTheGoalItDrivesAtFullSpeedTowardsIt) {
+  // desired = v_max (1, 0); force = m (c v + 4 (v - 0)) = 1 (2 + 4) = 6 of f_max 6.07.
+  const auto a = act(observation(2.0f, 0.0f, 0.0f, 0.0f));
+  EXPECT_FLOAT_EQ(a[0], 6.0f / 6.07f);
+  EXPECT_FLOAT_EQ(a[1], 0.0f);
+  EXPECT_EQ(a[2], 0.0f) << "a free module with no target parent in reach holds";
+}
+
+TEST(GreedyLaw, NearTheGoalTheSpeedFallsWithTheDistance) {
+  // distance 0.25: desired speed min(1, 2 x 0.25) = 0.5 along (0, 1); v = (0.1, 0.2).
+  // force_x = 2 x 0 + 4 (0 - 0.1) = -0.4; force_y = 2 x 0.5 + 4 (0.5 - 0.2) = 2.2.
+  const auto a = act(observation(0.0f, 0.25f, 0.1f, 0.2f));
+  EXPECT_NEAR(a[0], -0.4 / 6.07, 1e-6);
+  EXPECT_NEAR(a[1], 2.2 / 6.07, 1e-6);
+}
+
+TEST(GreedyLaw, ForceIsClippedToTheMotorRange) {
+  // Moving away at full speed: force_x = 2 x 1 + 4 (1 + 1) = 10 > f_max.
+  const auto a = act(observation(5.0f, 0.0f, -1.0f, 0.0f));
+  EXPECT_EQ(a[0], 1.0f);
+}
+
+TEST(GreedyLaw, LatchesOntoATouchingTargetParentAndLetsGoOnlyAsALeaf) {
+  auto o = observation(0.0f, 0.0f, 0.0f, 0.0f);
+  o[obs::kTargetParent] = 1.04f;  // touching: centre distance <= 2r + c_tol = 1.05
+  o[obs::kTargetParentNear] = 1.0f;
+  EXPECT_EQ(act(o)[2], 1.0f) << "free, touching its target parent: latch";
+  o[obs::kTargetParent] = 1.2f;
+  EXPECT_EQ(act(o)[2], 0.0f) << "its target parent within d but not touching: hold";
+
+  o[obs::kLatched] = 1.0f;  // latched to another module (parent is not target)
+  EXPECT_EQ(act(o)[2], -1.0f) << "a leaf on the wrong parent lets go";
+  o[obs::kOwnSize + 3 * obs::kNeighbourSize + obs::kSlotIsChild] = 1.0f;
+  EXPECT_EQ(act(o)[2], 0.0f) << "a module with a child holds: letting go would disintegrate";
+  o[obs::kTargetParent] = 1.0f;
+  EXPECT_EQ(act(o)[2], 1.0f) << "touching its target parent, it switches even with a child";
+  o[obs::kParentIsTarget] = 1.0f;
+  EXPECT_EQ(act(o)[2], 0.0f) << "on its target parent already: hold";
+}
+
+TEST(GreedyLaw, TheResidualActionIsTheClippedSumWithTheCorrection) {
+  const auto o = observation(2.0f, 0.0f, 0.0f, 0.0f);  // greedy: (6/6.07, 0, 0)
+  const float correction[3] = {0.5f, -0.25f, 0.7f};
+  float a[3];
+  deploy::residual_action(o.data(), kSlots, deploy::GreedyParameters{}, correction, a);
+  EXPECT_EQ(a[0], 1.0f);
+  EXPECT_FLOAT_EQ(a[1], -0.25f);
+  EXPECT_FLOAT_EQ(a[2], 0.7f);
+}
+
+TEST(GreedyLaw, ParametersComeFromTheWorldSettings) {
+  WorldSettings w;
+  w.v_max = 0.8;
+  w.c_tol = 0.1;
+  const deploy::GreedyParameters p = greedy_parameters(w);
+  EXPECT_FLOAT_EQ(p.v_max, 0.8f);
+  EXPECT_FLOAT_EQ(p.touch_distance, 1.1f);
+  EXPECT_FLOAT_EQ(p.f_max, static_cast<float>(w.f_max));
+}
+
+TEST(GreedyLaw, ActionMapWithoutABaseOnlyClips) {
+  EnvSettings s;
+  const ActionMap none(BaseController::none, s), greedy(BaseController::greedy, s);
+  const auto o = observation(2.0f, 0.0f, 0.0f, 0.0f);
+  const std::vector<float> out = {1.5f, -0.2f, -3.0f};
+  std::vector<float> a(3), g(3);
+  none.apply(o, out, a);
+  EXPECT_EQ(a, (std::vector<float>{1.0f, -0.2f, -1.0f}));
+  greedy.apply(o, out, g);
+  EXPECT_EQ(g[0], 1.0f);
+  EXPECT_FLOAT_EQ(g[1], -0.2f);
+  EXPECT_EQ(g[2], -1.0f);
+}
+
+TEST(GreedyLaw, TheGreedyControllerStillBuildsTheShapeWithFewConflicts) {
+  EnvSettings s;
+  s.task.name = "r2t";
+  s.task.modules = 12;
+  auto task = std::make_shared<const Task>(make_task(s.task, s.world.radius));
+  GreedyController greedy;
+  const RolloutResult r = run_rollout(task, s, greedy, {4, 1000, false}, false);
+  EXPECT_GE(r.summary.congruence.mean, 99.0);
+  EXPECT_LE(r.summary.conflict_rate.mean, 10.0);
+}
+
+}  // namespace
+}  // namespace ffr
