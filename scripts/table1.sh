@@ -11,6 +11,8 @@
 # Extra `ffr compare` arguments can be given in COMPARE_ARGS; a variant of the table (say
 # one method with another setting) then needs its own TABLE_NAME, which names its runs'
 # folder runs/table1/n<N>-<name> and its CSV docs/data/table1/n<N>-<name>.csv.
+# SEED_LIST (comma-separated) replaces 1..SEEDS, e.g. the tuning seeds 11,12,13; CSV_DIR
+# replaces docs/data/table1 (the controller study writes docs/data/controller).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -25,14 +27,15 @@ suffix=${TABLE_NAME:+-$TABLE_NAME}
 
 [[ -x $ffr ]] || { echo "error: $ffr is not built (run scripts/build.sh)" >&2; exit 2; }
 source scripts/mpi_launch.sh "$ranks"
-seed_list=$(seq -s, 1 "$seeds")
+seed_list=${SEED_LIST:-$(seq -s, 1 "$seeds")}
+csv_dir=${CSV_DIR:-docs/data/table1}
 
-mkdir -p docs/data/table1
+mkdir -p "$csv_dir"
 for modules in $modules_list; do
   start=$(date +%s)
   # One environment thread per run: the ranks already keep the cores busy.
   "${launch[@]}" "$ffr" compare --task r2t,r2a,r2phi --modules "$modules" --methods "$methods" --seeds "$seed_list" \
     --train-missing --set learn.env_threads=1 --policies "$out/n$modules$suffix/runs" --out "$out/n$modules$suffix" "${compare_args[@]}"
-  cp "$out/n$modules$suffix/table.csv" "docs/data/table1/n$modules$suffix.csv"
-  echo "table1: N = $modules$suffix done in $(( $(date +%s) - start )) s -> docs/data/table1/n$modules$suffix.csv"
+  cp "$out/n$modules$suffix/table.csv" "$csv_dir/n$modules$suffix.csv"
+  echo "table1: N = $modules$suffix done in $(( $(date +%s) - start )) s -> $csv_dir/n$modules$suffix.csv"
 done
