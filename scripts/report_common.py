@@ -12,8 +12,11 @@ def sem_of(values):
 
 
 def in_sems(difference, sem):
-    """A difference in units of its SEM (infinite, with the difference's sign, for SEM 0)."""
-    return difference / sem if sem > 0 else math.copysign(math.inf, difference)
+    """A difference in units of its SEM (infinite, with the difference's sign, for SEM 0;
+    0 when both are 0: two methods that are equal in every episode do not differ)."""
+    if sem > 0:
+        return difference / sem
+    return 0.0 if difference == 0 else math.copysign(math.inf, difference)
 
 
 def separation(a, b, metric, sem_column):

@@ -56,3 +56,12 @@ def test_per_seed_means_of_a_compare_folder(tmp_path):
 def test_per_seed_names_a_folder_without_evaluations(tmp_path):
     out = subprocess.run([sys.executable, SCRIPT, "--per-seed", str(tmp_path)], capture_output=True, text=True)
     assert out.returncode != 0 and "has no evaluations/ folder" in out.stderr
+
+
+def test_equal_figures_with_no_spread_do_not_differ(tmp_path):
+    # Both methods build every shape in every episode: MC 100 with SEM 0 is 0 SEMs apart.
+    out = report(tmp_path, ["r2t,ippo1,100,0,1,0,4,1,100,5,,,,,0,2\n",
+                            "r2t,appo,100,0,1,0,1,0.5,100,5,0.2,,,,0,0.5\n",
+                            "r2t,greedy,100,0,1,0,1,0.5,20,1,,,,,,\n"])
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.splitlines()[2] == "| r2t | MC | 100.0 | 100.0 | +0.0 | +0.00 | +0.00 |"

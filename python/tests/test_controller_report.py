@@ -1,0 +1,42 @@
+"""scripts/controller_report.py: the controller study's targets against greedy's row."""
+
+import os
+import subprocess
+import sys
+
+SOURCE = os.environ.get("FFR_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+SCRIPT = os.path.join(SOURCE, "scripts", "controller_report.py")
+HEADER = ("task,method,MC,MC_sem,AT,AT_sem,CR,CR_sem,episodes,seeds,coordination,planning_cpu_seconds,"
+          "makespan,solved,MC_seed_sem,CR_seed_sem\n")
+GREEDY = "r2t,greedy,100,0,1.0,0,10,1,20,1,,,,,,\n"
+
+
+def run(tmp_path, rows, *args):
+    table = tmp_path / "table.csv"
+    table.write_text(HEADER + "".join(rows))
+    return subprocess.run([sys.executable, SCRIPT, str(table), *args], capture_output=True, text=True)
+
+
+def test_the_targets_at_small_and_large_n(tmp_path):
+    # Greedy: MC 100, AT 1.0, CR 10. At N = 12 the ceilings are CR 6 and AT 1.1, the floor MC 99.
+    row = "r2t,appo,99.5,0.2,1.05,0.01,6.0,0.5,100,5,0.2,,,,0.3,0.4\n"
+    small = run(tmp_path, [row, GREEDY], "--modules", "12")
+    assert small.returncode == 0, small.stderr
+    assert small.stdout.splitlines()[2] == ("| table | r2t | appo | 99.5 ± 0.2 [0.3] | 1.05 ± 0.01 | 6.0 ± 0.5 [0.4] | "
+                                            "100.0 / 1.00 / 10.0 | met | met | met |")
+    # At N = 64: MC >= 100, CR <= 5, AT <= 1.0: none of the three.
+    large = run(tmp_path, [row, GREEDY], "--modules", "64")
+    assert large.stdout.splitlines()[2].endswith("| **not met** | **not met** | **not met** |")
+
+
+def test_the_tuning_score_counts_targets_and_averages_cr(tmp_path):
+    rows = ["r2t,appo,100,0,0.9,0,2,1,20,1,0.1,,,,,\n", GREEDY,
+            "r2a,appo,90,1,0.9,0,8,1,20,1,0.1,,,,,\n", "r2a,greedy,100,0,1.0,0,10,1,20,1,,,,,,\n"]
+    out = run(tmp_path, rows, "--modules", "12", "--score", "appo")
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.splitlines()[2].endswith("| 4 of 6 | 5.00 |"), "r2a misses MC and CR"
+
+
+def test_a_table_without_greedy_is_named(tmp_path):
+    out = run(tmp_path, ["r2t,appo,100,0,0.9,0,2,1,20,1,0.1,,,,,\n"], "--modules", "12")
+    assert out.returncode != 0 and "no greedy row for r2t" in out.stderr
