@@ -3,6 +3,7 @@
 
 #include "analysis/rollout.hpp"
 #include "commands.hpp"
+#include "env/controller.hpp"
 #include "env/observation.hpp"
 #include "learn/policy.hpp"
 
@@ -12,7 +13,7 @@ namespace {
 /// The flags of `ffr eval`, and the work it does with them.
 struct EvalCommand {
   SettingsOptions options;
-  std::string policy, out;
+  std::string policy, out, beside;
   RolloutOptions ro{20, 1, false};
   bool deterministic = false, render = false;
   OverwriteOption overwrite;
@@ -41,12 +42,21 @@ void EvalCommand::operator()() const {
   const OutputLock claim = claim_output_dir(dir, overwrite.existing());
   RolloutOptions opts = ro;
   opts.record = render;
+  const std::unique_ptr<Controller> reference = beside.empty() ? nullptr : make_controller(beside);
   const RolloutResult result = run_rollout(task, s, controller, opts, true);
-  std::printf("policy %s · task %s · %s · seed %llu\n%s", file.c_str(), task->name.c_str(),
-              deterministic ? "deterministic" : "stochastic", static_cast<unsigned long long>(ro.seed),
-              summary_table(result.summary).c_str());
-  write_rollout(dir, result, "eval", s,
-                {{"policy", file}, {"episodes", ro.episodes}, {"seed", ro.seed}, {"deterministic", deterministic}});
+  std::printf("policy %s · task %s · %s · seed %llu\n", file.c_str(), task->name.c_str(),
+              deterministic ? "deterministic" : "stochastic", static_cast<unsigned long long>(ro.seed));
+  nlohmann::json extra = {{"policy", file}, {"episodes", ro.episodes}, {"seed", ro.seed}, {"deterministic", deterministic}};
+  if (reference) {
+    const RolloutResult other = run_rollout(task, s, *reference, {ro.episodes, ro.seed, false}, false);
+    const MetricsSummary both[] = {result.summary, other.summary};
+    const std::string names[] = {"policy", beside};
+    std::printf("%s", summary_table(both, names).c_str());
+    extra["beside"] = {{"controller", beside}, {"summary", summary_to_json(other.summary)}};
+  } else {
+    std::printf("%s", summary_table(result.summary).c_str());
+  }
+  write_rollout(dir, result, "eval", s, extra);
   if (render) render_rollout(dir, result);
   std::printf("wrote %s/\n", dir.c_str());
 }
@@ -62,6 +72,8 @@ void add_eval(CLI::App& app, Run& run) {
   eval->add_option("--seed", c->ro.seed, "Evaluation seed")->capture_default_str();
   eval->add_flag("--deterministic", c->deterministic, "Act with the policy's mean instead of sampling");
   eval->add_flag("--render", c->render, "Also write each episode's film strip and GIF");
+  eval->add_option("--beside", c->beside,
+                   "Also play this scripted controller (greedy) on the same episodes and print it beside the policy");
   eval->add_option("--out", c->out, "Output folder (default: eval_<task>_seed<K> in the policy's run folder)");
   c->overwrite.add_to(*eval);
   eval->callback([&run, c] { run = [c] { (*c)(); }; });

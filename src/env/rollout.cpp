@@ -60,19 +60,31 @@ nlohmann::json summary_to_json(const MetricsSummary& s) {
 }
 
 std::string summary_table(const MetricsSummary& s) {
+  const std::string mean = "mean";
+  return summary_table(std::span(&s, 1), std::span(&mean, 1));
+}
+
+std::string summary_table(std::span<const MetricsSummary> summaries, std::span<const std::string> names) {
   std::ostringstream out;
-  char line[128];
-  std::snprintf(line, sizeof line, "%-22s %10s %9s\n", "metric", "mean", "± SEM");
-  out << line;
-  const auto row = [&](const char* name, const MeanSem& m) {
-    std::snprintf(line, sizeof line, "%-22s %10.2f %9.2f\n", name, m.mean, m.sem);
-    out << line;
+  char cell[64];
+  const auto put = [&](const char* format, auto... values) {
+    std::snprintf(cell, sizeof cell, format, values...);
+    out << cell;
   };
-  row("MC  congruence (%)", s.congruence);
-  row("AT  completion (s)", s.average_time);
-  row("CR  conflict rate (%)", s.conflict_rate);
-  row("episode length (steps)", s.steps);
-  out << s.episodes << " episodes, " << s.seeds << " seed" << (s.seeds == 1 ? "" : "s") << "\n";
+  put("%-22s", "metric");
+  for (const std::string& name : names) put(" %10s %9s", name.c_str(), "± SEM");
+  out << '\n';
+  const auto row = [&](const char* label, MeanSem MetricsSummary::*metric) {
+    put("%-22s", label);
+    for (const MetricsSummary& s : summaries) put(" %10.2f %9.2f", (s.*metric).mean, (s.*metric).sem);
+    out << '\n';
+  };
+  row("MC  congruence (%)", &MetricsSummary::congruence);
+  row("AT  completion (s)", &MetricsSummary::average_time);
+  row("CR  conflict rate (%)", &MetricsSummary::conflict_rate);
+  row("episode length (steps)", &MetricsSummary::steps);
+  const MetricsSummary& first = summaries.front();
+  out << first.episodes << " episodes, " << first.seeds << " seed" << (first.seeds == 1 ? "" : "s") << "\n";
   return out.str();
 }
 

@@ -7,6 +7,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <span>
 #include <vector>
 
 #include "env/controller.hpp"
@@ -36,6 +37,9 @@ MetricsSummary summarize_seeds(const std::vector<std::vector<EpisodeMetrics>>& p
 nlohmann::json summary_to_json(const MetricsSummary& s);
 /// A small fixed-width table of MC, AT and CR as mean +- SEM.
 std::string summary_table(const MetricsSummary& s);
+/// The same table with one mean +- SEM column pair per summary, headed by its name (the
+/// summaries of several controllers on the same episodes, side by side).
+std::string summary_table(std::span<const MetricsSummary> summaries, std::span<const std::string> names);
 
 struct RolloutOptions {
   int episodes = 10;
