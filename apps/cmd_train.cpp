@@ -31,7 +31,8 @@ void TrainCommand::operator()() const {
     if (command->count("--alpha") > 0) overrides.push_back("learn.alpha=" + std::to_string(alpha));
     if (steps > 0) overrides.push_back("learn.steps=" + std::to_string(steps));
     if (!warm_start.empty()) overrides.push_back("learn.warm_start=" + warm_start);
-    if (!base.empty()) overrides.push_back("learn.base=" + base);
+    // Cloning fits absolute actions, so a warm start trains without a base unless told otherwise.
+    if (!base.empty() || !warm_start.empty()) overrides.push_back("learn.base=" + (base.empty() ? "none" : base));
     if (!init_from.empty()) overrides.push_back("learn.init_from=" + init_from);
     outcome = train_new_run(load_run_settings(options.config, overrides), seed, out,
                             overwrite.existing(), stop_on_signal(), true);
@@ -57,7 +58,7 @@ void add_train(CLI::App& app, Run& run) {
   train->add_option("--steps", c->steps, "Budget in agent-steps")->check(CLI::PositiveNumber);
   train->add_option("--seed", c->seed, "Run seed")->capture_default_str();
   auto* warm_opt = train->add_option("--warm-start", c->warm_start,
-                                     "Clone these demonstrations (ffr dataset) into the actor before PPO")
+                                     "Clone these demonstrations (ffr dataset) into the actor before PPO (implies --base none)")
                        ->check(CLI::ExistingFile);
   auto* init_opt = train->add_option("--init-from", c->init_from,
                                      "Start from this trained run's networks (any N or task with the same observation layout)")

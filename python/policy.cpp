@@ -68,6 +68,7 @@ class PyPolicy {
   }
 
   std::string algorithm() const { return controller_.settings().learn.algo; }
+  std::string base() const { return controller_.settings().learn.base; }
   int observation_size() const { return controller_.info().observation_size; }
   int trained_modules() const { return controller_.info().modules; }
   std::string task() const { return controller_.settings().env.task.name; }
@@ -87,6 +88,7 @@ void bind_policy(py::module_& m) {
       .def("begin_episode", &PyPolicy::begin_episode, py::arg("seed"), py::arg("modules"))
       .def("act", &PyPolicy::act, py::arg("observations"), py::arg("modules"), py::arg("deterministic"))
       .def_property_readonly("algorithm", &PyPolicy::algorithm)
+      .def_property_readonly("base", &PyPolicy::base)
       .def_property_readonly("observation_size", &PyPolicy::observation_size)
       .def_property_readonly("trained_modules", &PyPolicy::trained_modules)
       .def_property_readonly("task", &PyPolicy::task)

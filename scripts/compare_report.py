@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Two methods of an `ffr compare` table against each other, task by task (docs/results.md).
+"""Two methods of an `ffr compare` table against each other, task by task (docs/results-history.md).
 
 For MC and CR it prints the difference (second method minus first) and that difference in
 units of the combined SEM, sqrt(SEM_1^2 + SEM_2^2), once with the episode SEM (MC_sem,

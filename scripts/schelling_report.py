@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The Schelling diagram's table (docs/results.md): per k, the focal module's return when it
+"""The Schelling diagram's table (docs/results-history.md): per k, the focal module's return when it
 cooperates and when it defects, and its gain from defecting with its seed SEM (in seed SEMs).
 Given a second diagram, also the difference of the two gains with their seed SEMs combined
 (the two diagrams' policies are not paired with each other).

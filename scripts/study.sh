@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The dilemma study (docs/results.md): for each consequence preset of data/configs/ and
+# The dilemma study (docs/results-history.md): for each consequence preset of data/configs/ and
 # each task, an alpha sweep over fixed alpha in {-1, -0.5, 0, 0.5, 1} with learned APPO,
 # greedy and the planner beside it, seeds 1..SEEDS, shared among RANKS MPI ranks. Finished
 # runs and evaluations are reused, so an interrupted study continues where it stopped.
@@ -49,9 +49,11 @@ for preset in "${presets[@]}"; do
   for task in $tasks; do
     cell="$preset-$task-n$modules$tag"
     start=$(date +%s)
-    # One environment thread per run: the ranks already keep the cores busy.
+    # One environment thread per run: the ranks already keep the cores busy. The study's
+    # policies learn from scratch (learn.base = none), as they did before residual control.
     "${launch[@]}" "$ffr" sweep-alpha --config "data/configs/$preset.json" --task "$task" --modules "$modules" \
-      --alphas "$alphas" --seeds "$seeds" "${learned_arg[@]}" --set learn.env_threads=1 --out "$out/$cell" "${sweep_args[@]}"
+      --alphas "$alphas" --seeds "$seeds" "${learned_arg[@]}" --set learn.env_threads=1 --set learn.base=none \
+      --out "$out/$cell" "${sweep_args[@]}"
     cp "$out/$cell/sweep.csv" "docs/data/study/$cell.csv"
     python3 scripts/study_runs.py "$out/$cell" > "docs/data/study/$cell-runs.csv"
     echo "study: $cell done in $(( $(date +%s) - start )) s -> docs/data/study/$cell.csv"

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Markdown tables and the decision criteria of the dilemma study (docs/results.md).
+"""Markdown tables and the decision criteria of the dilemma study (docs/results-history.md).
 
 Reads the sweep CSVs that scripts/study.sh copies to docs/data/study/ and prints, per cell
 (preset, task, N), the grid with its references and the two criteria fixed before the grid

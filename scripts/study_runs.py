@@ -2,7 +2,7 @@
 """One row per training run of a study cell: its seed, final alpha and test-episode means.
 
 The sweep's CSV pools the test episodes of all seeds; this table keeps each seed apart, so
-the spread between seeds can be read beside the pooled SEM (docs/results.md).
+the spread between seeds can be read beside the pooled SEM (docs/results-history.md).
 
     scripts/study_runs.py CELL_DIR > docs/data/study/CELL-runs.csv
 

@@ -7,6 +7,9 @@
 #
 #   scripts/table1.sh                          (N = 12 and 20, seeds 1-3, 2 ranks)
 #   MODULES="12" SEEDS=1 RANKS=1 scripts/table1.sh
+#   TABLE_NAME=scratch COMPARE_ARGS="--config data/configs/bounce.json --set learn.base=none" scripts/table1.sh
+#                                              (the table before residual control: from scratch,
+#                                               no conflict cost, as the paper trains)
 #
 # Extra `ffr compare` arguments can be given in COMPARE_ARGS; a variant of the table (say
 # one method with another setting) then needs its own TABLE_NAME, which names its runs'

@@ -276,4 +276,18 @@ TEST_F(Cli, TrainRefusesAnUnknownBaseAndAnInitFromOfAnotherLayout) {
   EXPECT_EQ(j["settings"]["learn"]["base"], "greedy");
 }
 
+TEST_F(Cli, EvalPrintsAScriptedControllerBesideThePolicyOnTheSameEpisodes) {
+  const std::string policy = std::string(FFR_SOURCE_DIR) + "/data/policies/appo-r2t";
+  const std::string out = (dir_ / "eval").string();
+  const Outcome o = ffr("eval --policy " + policy + " --episodes 2 --seed 3 --deterministic --beside greedy --out " + out);
+  ASSERT_EQ(o.status, 0) << o.output;
+  EXPECT_THAT(o.output, HasSubstr("metric                     policy    ± SEM     greedy    ± SEM"));
+  std::ifstream in(dir_ / "eval" / "settings.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["beside"]["controller"], "greedy");
+  EXPECT_EQ(j["beside"]["summary"]["MC"]["n"], 2);
+  expect_error(ffr("eval --policy " + policy + " --episodes 1 --beside walk --out " + (dir_ / "w").string()),
+               "unknown controller 'walk'");
+}
+
 }  // namespace

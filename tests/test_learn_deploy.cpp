@@ -156,7 +156,9 @@ TEST(Deploy, WrittenFileLoadsAndRoundTrips) {
 
 TEST(Deploy, AVersionOneFileWithoutABaseStillActs) {
   PolicyController torch_policy(kShipped, true, 0);
-  const std::vector<unsigned char> current = exported_bytes(torch_policy);
+  deploy::PolicyData data = export_policy(torch_policy, 0);
+  data.base = 0;  // a network that acts alone, all that version 1 could hold
+  const std::vector<unsigned char> current = deploy::serialize(data);
   // Version 1 is version 2 without the base field after the eight sizes.
   constexpr std::size_t kBaseAt = 4 + 4 + 8 * 4;
   std::vector<unsigned char> old(current.begin(), current.begin() + kBaseAt);
@@ -164,7 +166,9 @@ TEST(Deploy, AVersionOneFileWithoutABaseStillActs) {
   old[4] = 1;
   const std::uint64_t sum = deploy::detail::checksum(old.data(), old.size());
   for (int b = 0; b < 8; ++b) old.push_back(static_cast<unsigned char>(sum >> (8 * b)));
-  const deploy::Policy now = loaded(current), before = loaded(old);
+  deploy::Policy now, before;
+  ASSERT_EQ(now.load(current.data(), current.size()), deploy::Status::ok);
+  ASSERT_EQ(before.load(old.data(), old.size()), deploy::Status::ok);
   EXPECT_EQ(before.base(), 0);
   std::vector<float> observation(static_cast<std::size_t>(now.observation_size()), 0.3f), a(3), b(3);
   now.act(observation.data(), a.data());

@@ -2,7 +2,9 @@
 // solve their tasks: a regression guard for the checkpoint format and the environment.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <string>
 
 #include "analysis/rollout.hpp"
 #include "env/observation.hpp"
@@ -15,29 +17,41 @@ namespace {
 using namespace ffr;
 
 struct Shipped {
+  const char* folder;
   const char* task;
+  int modules;
   double congruence_floor;  ///< a margin below the MC these 5 episodes gave when it was shipped
 };
 
 class ShippedPolicy : public ::testing::TestWithParam<Shipped> {};
 
 TEST_P(ShippedPolicy, LoadsAndReachesItsCongruence) {
-  const std::string task_name = GetParam().task;
-  const std::string dir = std::string(FFR_SOURCE_DIR) + "/data/policies/appo-" + task_name;
+  const Shipped& shipped = GetParam();
+  const std::string dir = std::string(FFR_SOURCE_DIR) + "/data/policies/" + shipped.folder;
   ASSERT_TRUE(std::filesystem::exists(dir + "/checkpoint.pt")) << dir;
   EnvSettings s;
-  s.task.name = task_name;
+  s.task.name = shipped.task;
+  s.task.modules = shipped.modules;
   PolicyController policy(dir, true, observation_size(s.observation));
-  EXPECT_EQ(policy.settings().env.task.name, task_name);
+  EXPECT_EQ(policy.settings().env.task.name, shipped.task);
+  EXPECT_EQ(policy.info().modules, shipped.modules);
   EXPECT_EQ(policy.settings().learn.algo, "appo");
+  EXPECT_EQ(policy.settings().learn.base, "greedy") << "the controller study's recipe";
   auto task = std::make_shared<const Task>(make_task(s.task, s.world.radius));
   const RolloutResult r = run_rollout(task, s, policy, {.episodes = 5, .seed = 11, .record = false}, false);
-  EXPECT_GE(r.summary.congruence.mean, GetParam().congruence_floor);
+  EXPECT_GE(r.summary.congruence.mean, shipped.congruence_floor);
 }
 
-// Measured when the policies trained under `bounce` were shipped: r2t 75.7, r2a 99.1, r2phi 71.7.
+// The seed-1 APPO runs of the controller study (docs/results.md); every one gave MC 100 on
+// these 5 episodes when it was shipped.
 INSTANTIATE_TEST_SUITE_P(Tasks, ShippedPolicy,
-                         ::testing::Values(Shipped{"r2t", 70.0}, Shipped{"r2a", 90.0}, Shipped{"r2phi", 60.0}));
+                         ::testing::Values(Shipped{"appo-r2t", "r2t", 12, 99.0}, Shipped{"appo-r2a", "r2a", 12, 99.0},
+                                           Shipped{"appo-r2phi", "r2phi", 12, 99.0}),
+                         [](const ::testing::TestParamInfo<Shipped>& param) {
+                           std::string name = param.param.folder;
+                           std::replace(name.begin(), name.end(), '-', '_');
+                           return name;
+                         });
 
 TEST(Policy, TrainedOnAShapeFileTaskLoadsWhateverTaskModulesSays) {
   // task.modules is only the size of built-in shapes; these files have 12 modules each, so

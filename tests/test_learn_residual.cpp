@@ -8,6 +8,7 @@
 #include <atomic>
 #include <filesystem>
 #include <memory>
+#include <sstream>
 #include <vector>
 
 #include "core/error.hpp"
@@ -208,6 +209,21 @@ TEST(Residual, InitFromRefusesAnotherLayoutOrBaseNamingBoth) {
     EXPECT_THAT(e.what(), HasSubstr("learn.base = greedy but this run has none"));
   }
   fs::remove_all(source);
+}
+
+TEST(Residual, ACheckpointWrittenBeforeResidualControlActsAlone) {
+  const RunSettings s = tiny("ippo1", "none", 6);
+  const fs::path dir = scratch("before_residual");
+  Trainer t(s, 1, dir.string());
+  CheckpointInfo info{1, 0, 0, 0.0, 77, 6, run_settings_to_json(s), "", {}};
+  info.settings["learn"].erase("base");
+  std::ostringstream rng;
+  rng << Rng(1);
+  info.rng_state = rng.str();
+  write_checkpoint((dir / "checkpoint.pt").string(), info, t.learner());
+  PolicyController old(dir.string(), true, 0);
+  EXPECT_EQ(old.settings().learn.base, "none") << "not today's default, " << LearnSettings{}.base;
+  fs::remove_all(dir);
 }
 
 TEST(Residual, UnknownBaseAndWarmStartOnAResidualAreRefused) {

@@ -178,6 +178,8 @@ double sampled_congruence(const std::string& policy_dir, const RunSettings& s) {
 
 TEST(Training, ShortTrainingImprovesCongruence) {
   RunSettings s;
+  s.learn.base = "none";  // from scratch, without a conflict cost: the paper's learner
+  s.env.reward.c_c = 0;
   s.env.task.modules = 6;
   s.env.episode.t_max = 60;
   s.learn.algo = "appo";

@@ -21,6 +21,7 @@ fs::path scratch(const std::string& name) { return test::scratch_dir("warm", nam
 
 RunSettings small() {
   RunSettings s;
+  s.learn.base = "none";  // cloning fits absolute actions
   s.env.task.modules = 6;
   s.env.episode.t_max = 60;
   s.learn.worlds = 2;

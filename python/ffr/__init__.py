@@ -209,6 +209,7 @@ class Policy:
     def __init__(self, path):
         self._policy = _core.Policy(str(path))
         self.algorithm = self._policy.algorithm
+        self.base = self._policy.base
         self.task = self._policy.task
         self.observation_size = self._policy.observation_size
         self.trained_modules = self._policy.trained_modules
@@ -230,7 +231,8 @@ class Policy:
         """Actions in [-1, 1] for ``observations``: an array (..., modules, obs) gives an
         array (..., modules, 3), module i at index i of the second-to-last axis; a dict keyed
         by agent ("module_3") gives a dict. Deterministic acts with the Gaussian mean;
-        otherwise it samples."""
+        otherwise it samples. A residual policy (``base == "greedy"``) adds the greedy
+        law's action for each observation before the clip, as every ffr controller does."""
         if isinstance(observations, dict):
             if not observations:
                 return {}

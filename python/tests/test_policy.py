@@ -17,6 +17,7 @@ FFR = os.environ.get("FFR_BINARY", os.path.join(os.path.dirname(ffr.__file__), "
 def test_the_policy_describes_itself_and_acts_on_arrays_and_dicts():
     policy = ffr.load_policy(POLICY)
     assert policy.algorithm == "appo" and policy.task == "r2t" and policy.trained_modules == 12
+    assert policy.base in ("none", "greedy")
     assert policy.coordination.shape == (12,) and np.all(np.abs(policy.coordination) <= 1)
     env = ffr.ParallelEnv(task="r2t", modules=12, seed=1)
     observations, _ = env.reset(seed=2)
@@ -72,7 +73,9 @@ def test_an_untrained_residual_policy_plays_greedys_episodes(tmp_path):
                     "--seed", "3", "--out", str(greedy)], check=True, capture_output=True)
     with open(greedy / "metrics.csv") as f:
         expected = list(csv.DictReader(f))
-    _plays_the_episodes_of(ffr.load_policy(str(run)), expected, modules=6, seed=3)
+    policy = ffr.load_policy(str(run))
+    assert policy.base == "greedy"
+    _plays_the_episodes_of(policy, expected, modules=6, seed=3)
 
 
 def test_bad_policies_and_observations_raise_with_the_clis_message(tmp_path):

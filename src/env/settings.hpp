@@ -63,7 +63,9 @@ struct RewardSettings {
   double c_q = 1.0;
   double c_t = 0.01;
   /// Conflict cost c_c (SPEC §1): R_i - c_c when module i caused a conflict in the step.
-  double c_c = 0.0;
+  /// 3 is the controller study's recipe with residual control (docs/results.md); the
+  /// presets of data/configs/ name their own.
+  double c_c = 3.0;
 };
 
 /// Conflict detection (SPEC §5).

@@ -60,6 +60,12 @@ CheckpointInfo parse_info(const std::string& path, const nlohmann::json& meta) {
   info.elapsed = field<double>(meta, "elapsed", malformed);
   info.observation_size = field<int>(meta, "observation_size", malformed);
   info.settings = field<nlohmann::json>(meta, "settings", malformed);
+  // A checkpoint holds every setting, so one without learn.base predates residual control:
+  // its policy acts alone, whatever today's default.
+  if (info.settings.is_object() && info.settings.contains("learn") && info.settings["learn"].is_object() &&
+      !info.settings["learn"].contains("base")) {
+    info.settings["learn"]["base"] = "none";
+  }
   info.rng_state = field<std::string>(meta, "rng_state", malformed);
   info.history = field<std::vector<nlohmann::json>>(meta, "history", malformed);
   // The networks are built from these before any tensor is read, so they are checked first:

@@ -15,8 +15,9 @@ struct LearnSettings {
   std::string algo = "appo";  ///< appo | ippo1 | ippo2 | mfppo | copo | fixed-alpha
   /// none | greedy: what the policy's output is added to before it is sent (SPEC §8,
   /// residual control). With greedy the actor's output layer starts at zero, so an
-  /// untrained policy acts exactly as the greedy controller.
-  std::string base = "none";
+  /// untrained policy acts exactly as the greedy controller. greedy is the controller
+  /// study's recipe (docs/results.md); none trains from scratch, as the paper does.
+  std::string base = "greedy";
   double alpha = 0.0;         ///< the frozen alpha of fixed-alpha, in [-1, 1]
   std::int64_t steps = 2'000'000;  ///< budget in agent-steps
   int worlds = 16;            ///< environments stepped together
