@@ -36,7 +36,7 @@ struct PolicyOptions {
     if (steps > 0) overrides.push_back("learn.steps=" + std::to_string(steps));
     return load_run_settings(settings.config, overrides);
   }
-  PolicySource source(const LearnSettings& learn) const { return {policies, method, seeds, train_missing, learn}; }
+  PolicySource source(const LearnSettings& learn) const { return {policies, method, seeds, train_missing, learn, {}}; }
 };
 
 std::string invocation(const CLI::App& command) { return "ffr analyze " + command.get_name() + "\n" + command.config_to_str(); }

@@ -54,8 +54,14 @@ void add_compare(CLI::App& app, Run& run) {
   compare->add_option("--seeds", c->co.policies.seeds, "Policy seeds (runs) per method and task")
       ->delimiter(',')
       ->capture_default_str();
-  compare->add_flag("--train-missing", c->co.policies.train_missing,
-                    "Train absent policies (and finish interrupted ones) with the settings given");
+  auto* train_missing = compare->add_flag("--train-missing", c->co.policies.train_missing,
+                                          "Train absent policies (and finish interrupted ones) with the settings given");
+  compare->add_option("--init-from", c->co.policies.init_from,
+                      "Start each policy trained here from FOLDER/<method>-<task>-s<seed> (a curriculum, e.g. from a "
+                      "smaller N)")
+      ->type_name("FOLDER")
+      ->check(CLI::ExistingDirectory)
+      ->needs(train_missing);
   compare->add_option("--steps", c->steps, "Budget in agent-steps of policies trained here (default learn.steps)")
       ->check(CLI::PositiveNumber);
   compare->add_flag("--no-greedy", c->no_greedy, "Leave out the greedy controller's rows");

@@ -1,6 +1,7 @@
 // The comparison table: rows per method and task, greedy and planner rows, missing
 // policies, policies trained elsewhere, reuse on a rerun.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <filesystem>
@@ -165,6 +166,35 @@ TEST(Compare, MissingPoliciesAreTrainedWhenAsked) {
   ASSERT_TRUE(result.complete);
   EXPECT_EQ(result.work.trained, 1);
   EXPECT_TRUE(fs::exists(fs::path(o.policies.policies) / "ippo1-r2t-s1" / "checkpoint.pt"));
+}
+
+TEST(Compare, PoliciesTrainedHereStartFromTheInitFolder) {
+  const fs::path from = scratch("init-from-start");
+  tiny_policies(from, small_task("r2t"), "ippo1");
+  const fs::path dir = scratch("init-from");
+  CompareOptions o = options(dir, {small_task("r2t")});
+  o.methods = {"ippo1"};
+  o.policies.train_missing = true;
+  o.policies.init_from = (from / "policies").string();
+  o.policies.learn.worlds = 2;
+  o.policies.learn.env_threads = 1;
+  o.policies.learn.steps = 1;
+  o.test.episodes = 2;
+  o.policies.seeds = {1, 3};
+  try {
+    run_compare(o, never, false);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("no run to start from for ippo1-r2t-s3"), std::string::npos) << m;
+    EXPECT_EQ(m.find("ippo1-r2t-s1"), std::string::npos) << m;
+  }
+  o.policies.seeds = {1};
+  ASSERT_TRUE(run_compare(o, never, false).complete);
+  std::ifstream in(fs::path(o.policies.policies) / "ippo1-r2t-s1" / "settings.json");
+  const nlohmann::json settings = nlohmann::json::parse(in);
+  EXPECT_EQ(settings.at("settings").at("learn").at("init_from").get<std::string>(),
+            (from / "policies" / "ippo1-r2t-s1").string());
 }
 
 TEST(Compare, PlannerRowSolvesR2tWithoutConflict) {

@@ -218,12 +218,26 @@ std::vector<std::string> Experiment::method_policies(const PolicySource& source,
     throw Error("no trained policy for " + joined(missing) + " in " + source.policies +
                 " (train them with ffr train, or pass --train-missing)");
   }
+  const auto start_of = [&](std::uint64_t seed) {
+    return policy_dir(source.init_from, source.method, env.task.name, seed);
+  };
+  if (!source.init_from.empty()) {
+    std::vector<std::string> absent;
+    for (const std::uint64_t seed : source.seeds) {
+      if (!fs::exists(checkpoint_file(policy_dir(source.policies, source.method, env.task.name, seed))) &&
+          !fs::exists(checkpoint_file(start_of(seed)))) {
+        absent.push_back(fs::path(start_of(seed)).filename().string());
+      }
+    }
+    if (!absent.empty()) throw Error("no run to start from for " + joined(absent) + " in " + source.init_from);
+  }
   std::vector<std::string> dirs;
   for (const std::uint64_t seed : source.seeds) {
     if (stopped()) return {};
     const std::string dir = dirs.emplace_back(policy_dir(source.policies, source.method, env.task.name, seed));
     bool finished = true;
     if (!fs::exists(checkpoint_file(dir))) {
+      if (!source.init_from.empty()) settings.learn.init_from = start_of(seed);
       finished = train(dir, seed, &settings);
     } else if (const CheckpointInfo info = read_info(dir);
                source.train_missing && info.agent_steps < run_settings_from_json(info.settings).learn.steps) {

@@ -37,6 +37,9 @@ struct PolicySource {
   std::vector<std::uint64_t> seeds = {1};
   bool train_missing = false;  ///< train absent policies (and finish interrupted ones)
   LearnSettings learn;         ///< their learner settings; learn.algo is set to `method`
+  /// When not empty, a policy trained here starts from the run policy_dir(init_from,
+  /// method, task, seed) (learn.init_from): a curriculum, say from a smaller N.
+  std::string init_from;
 };
 
 /// Test episodes of an evaluation: episode e uses episode_seed(seed, 0, e) (run_rollout).
