@@ -15,6 +15,7 @@
 #include "core/file_io.hpp"
 #include "env/batch_env.hpp"
 #include "env/env.hpp"
+#include "env/observation.hpp"
 #include "env/record.hpp"
 #include "env/settings.hpp"
 #include "env/shape_io.hpp"
@@ -98,6 +99,13 @@ class PyEnv {
     std::vector<bool> t(env_.size());
     for (int i = 0; i < env_.size(); ++i) t[i] = (env_.terminated_modules() & module_bit(i)) != 0;
     return t;
+  }
+
+  /// (low, high) of each observation entry (observation_bounds: ±inf where unbounded).
+  py::tuple observation_bounds() const {
+    const ObservationBounds b = ffr::observation_bounds(settings_.observation);
+    return py::make_tuple(py::array_t<float>(py::ssize_t(b.low.size()), b.low.data()),
+                          py::array_t<float>(py::ssize_t(b.high.size()), b.high.data()));
   }
 
   int modules() const { return env_.size(); }
@@ -243,6 +251,7 @@ PYBIND11_MODULE(_core, m) {
       .def("terminated_modules", &PyEnv::terminated_modules)
       .def("metrics", &PyEnv::metrics)
       .def("render", &PyEnv::render, py::arg("pixels_per_unit"), py::arg("labels"))
+      .def("observation_bounds", &PyEnv::observation_bounds)
       .def_property_readonly("modules", &PyEnv::modules)
       .def_property_readonly("observation_size", &PyEnv::observation_size)
       .def_property_readonly("t_max", &PyEnv::t_max)

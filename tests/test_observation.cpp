@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <memory>
+#include <random>
 #include <vector>
 
 #include "env/env.hpp"
@@ -258,6 +260,47 @@ TEST(Observation, EnvMatchesWriteObservationsOnItsOwnState) {
   write_observations(state, settings.observation, settings.episode.tau, expected);
   ASSERT_EQ(expected.size(), env.observations().size());
   for (std::size_t k = 0; k < expected.size(); ++k) EXPECT_EQ(env.observations()[k], expected[k]) << k;
+}
+
+TEST(Observation, BoundsHoldOnTheHandStateAndAlongNoisyEpisodes) {
+  ObservationSettings s;
+  s.sensing_radius = 2.9;  // not a float: float(d) is the bound
+  const ObservationBounds b = observation_bounds(s);
+  ASSERT_EQ(b.low.size(), static_cast<std::size_t>(observation_size(s)));
+  int unbounded = 0;
+  for (std::size_t k = 0; k < b.low.size(); ++k) unbounded += std::isinf(b.low[k]) ? 1 : 0;
+  EXPECT_EQ(unbounded, 6 + 2 * s.neighbours) << "goal, velocity, parent vector and each slot's relative velocity";
+  EXPECT_EQ(b.high[obs::kTargetParent], static_cast<float>(s.sensing_radius));
+  EXPECT_EQ(b.low[obs::kOwnSize + obs::kSlotPosition + 1], -static_cast<float>(s.sensing_radius));
+  EXPECT_EQ(b.high[obs::kOwnSize + obs::kNeighbourSize + obs::kSlotPresent], 1.0f);
+
+  const auto within = [&](std::span<const float> rows, const std::string& where) {
+    const std::size_t size = b.low.size();
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      ASSERT_GE(rows[k], b.low[k % size]) << where << " entry " << k % size;
+      ASSERT_LE(rows[k], b.high[k % size]) << where << " entry " << k % size;
+    }
+  };
+  HandState h;
+  h.positions[5] = {0, -2.9};  // exactly at d
+  within(observe(h, s), "hand state");
+
+  EnvSettings settings;
+  settings.task.name = "r2phi";
+  settings.observation = s;
+  settings.faults.sensor_noise = 0.1;
+  auto task = std::make_shared<Task>(make_task(settings.task, settings.world.radius));
+  Env env(task, settings);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> action(-1.0f, 1.0f);
+  std::vector<float> actions(3 * static_cast<std::size_t>(env.size()));
+  env.reset(4);
+  within(env.observations(), "reset");
+  for (int t = 0; t < 60; ++t) {
+    for (float& a : actions) a = action(rng);
+    env.step(actions);
+    within(env.observations(), "step " + std::to_string(t));
+  }
 }
 
 }  // namespace

@@ -24,9 +24,13 @@ except ImportError:
         def __init__(self, low, high, shape, dtype=np.float32, seed=None):
             self.shape = tuple(shape)
             self.dtype = np.dtype(dtype)
-            self.low = np.full(self.shape, low, dtype=self.dtype)
-            self.high = np.full(self.shape, high, dtype=self.dtype)
+            self.low = np.array(np.broadcast_to(low, self.shape), dtype=self.dtype)
+            self.high = np.array(np.broadcast_to(high, self.shape), dtype=self.dtype)
             self._rng = np.random.default_rng(seed)
+
+        def seed(self, seed=None):
+            self._rng = np.random.default_rng(seed)
+            return [seed]
 
         def sample(self):
             low = np.where(np.isfinite(self.low), self.low, -1.0)
@@ -41,6 +45,21 @@ except ImportError:
             return f"Box({self.low.min()}, {self.high.max()}, {self.shape}, {self.dtype})"
 
 
+try:  # ParallelEnv is a pettingzoo.ParallelEnv where PettingZoo is installed
+    from pettingzoo import ParallelEnv as _ParallelBase
+except ImportError:
+    _ParallelBase = object
+
+
+def _checked_seed(seed, name="seed"):
+    """``seed`` as an int in [0, 2**64), the seeds ffr's runs take; ValueError otherwise."""
+    if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer)):
+        raise ValueError(f"{name} must be an integer in [0, 2**64), got {seed!r}")
+    if not 0 <= int(seed) < 2**64:
+        raise ValueError(f"{name} must be an integer in [0, 2**64), got {seed}: it does not fit in 64 bits")
+    return int(seed)
+
+
 def _overrides(overrides):
     """{"world.v_max": 1.0} as the CLI's --set arguments."""
     import json
@@ -48,13 +67,20 @@ def _overrides(overrides):
     return [f"{key}={value if isinstance(value, str) else json.dumps(value)}" for key, value in overrides.items()]
 
 
-class ParallelEnv:
+class ParallelEnv(_ParallelBase):
     """One self-reconfiguration task, each module an agent ("module_0", ...).
 
     A module leaves ``agents`` once it terminates (the distributed protocol stops it) and
     every module leaves when the episode ends. ``infos[agent]`` holds its mean-field
     reward and the conflicts it caused in the step; when the episode ends, also the
     episode's metrics (MC, AT, CR, ...).
+
+    It subclasses ``pettingzoo.ParallelEnv`` when PettingZoo is installed, and has the same
+    attributes without it (``unwrapped``, ``metadata``, ``possible_agents``,
+    ``max_num_agents``, ``num_agents``, ``state()``, ``state_space``), so PettingZoo's
+    wrappers and tests take it. The observation space is finite where the observation is
+    bounded (flags, the coordination input, vectors within the sensing radius) and
+    infinite elsewhere (goal vector, velocities, parent vector); docs/python.md.
     """
 
     metadata = {"name": "ffr_v0", "is_parallelizable": True, "render_modes": ["rgb_array"]}
@@ -67,11 +93,18 @@ class ParallelEnv:
         self.possible_agents = [f"module_{i}" for i in range(self._env.modules)]
         self.agents = []
         self._index = {name: i for i, name in enumerate(self.possible_agents)}
-        self._seeds = np.random.default_rng(seed)
+        self._seeds = np.random.default_rng(None if seed is None else _checked_seed(seed))
         size = self._env.observation_size
-        self._observation_space = Box(-np.inf, np.inf, (size,), np.float32)
+        low, high = self._env.observation_bounds()
+        self._observation_space = Box(low, high, (size,), np.float32)
         self._action_space = Box(-1.0, 1.0, (ACTION_SIZE,), np.float32)
+        self.state_space = Box(np.tile(low, (self._env.modules, 1)), np.tile(high, (self._env.modules, 1)),
+                               (self._env.modules, size), np.float32)
         self._actions = np.zeros((self._env.modules, ACTION_SIZE), dtype=np.float32)
+
+    @property
+    def unwrapped(self):
+        return self
 
     @property
     def num_agents(self):
@@ -91,7 +124,7 @@ class ParallelEnv:
 
     def reset(self, seed=None, options=None):
         if seed is not None:
-            self._seeds = np.random.default_rng(seed)
+            self._seeds = np.random.default_rng(_checked_seed(seed))
         self._env.reset(int(self._seeds.integers(0, 2**63)))
         self.agents = list(self.possible_agents)
         observations = self._env.observations()
@@ -137,7 +170,8 @@ class ParallelEnv:
         return obs, rew, term, trunc, infos
 
     def state(self):
-        """All observations, modules in order (for centralised critics)."""
+        """All observations, modules in order, shape (modules, observation size), within
+        ``state_space`` (for centralised critics)."""
         return self._env.observations().copy()
 
     def render(self, pixels_per_unit=40, labels=True):
@@ -148,6 +182,9 @@ class ParallelEnv:
 
     def close(self):
         self.agents = []
+
+    def __str__(self):
+        return self.metadata["name"]
 
     def _check_name(self, agent):
         if agent not in self._index:
@@ -168,7 +205,8 @@ class BatchEnv:
     """
 
     def __init__(self, task="r2t", worlds=64, modules=12, threads=2, seed=0, config=None, overrides=None):
-        self._env = _core.BatchEnv(task, worlds, modules, threads, seed, config or "", _overrides(overrides or {}))
+        self._env = _core.BatchEnv(task, worlds, modules, threads, _checked_seed(seed), config or "",
+                                   _overrides(overrides or {}))
         self.worlds, self.modules = self._env.worlds, self._env.modules
         self.observation_size = self._env.observation_size
         self.observations = self._env.observations
@@ -225,7 +263,7 @@ class Policy:
         return np.asarray(self._policy.coordination, dtype=np.float32)
 
     def begin_episode(self, seed, modules=None):
-        self._policy.begin_episode(int(seed), self.trained_modules if modules is None else int(modules))
+        self._policy.begin_episode(_checked_seed(seed), self.trained_modules if modules is None else int(modules))
 
     def act(self, observations, deterministic=True):
         """Actions in [-1, 1] for ``observations``: an array (..., modules, obs) gives an

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <array>
+#include <limits>
+#include <numbers>
 
 namespace ffr {
 namespace {
@@ -14,6 +16,33 @@ void put(std::span<float> row, int at, const Vec2& v) {
 float flag(bool b) { return b ? 1.0f : 0.0f; }
 
 }  // namespace
+
+ObservationBounds observation_bounds(const ObservationSettings& s) {
+  const int size = observation_size(s);
+  const float inf = std::numeric_limits<float>::infinity();
+  ObservationBounds b{std::vector<float>(size, -inf), std::vector<float>(size, inf)};
+  const auto bound = [&](int at, int count, float low, float high) {
+    std::fill(b.low.begin() + at, b.low.begin() + at + count, low);
+    std::fill(b.high.begin() + at, b.high.begin() + at + count, high);
+  };
+  // The comparisons run in double and d casts to float monotonically, so a written entry
+  // never exceeds float(d).
+  const float d = static_cast<float>(s.sensing_radius);
+  const float half_pi = static_cast<float>(std::numbers::pi / 2);
+  bound(obs::kCoordination, 1, -half_pi, half_pi);
+  bound(obs::kTargetParent, 2, -d, d);
+  for (const int flag_at : {obs::kLatched, obs::kTargetParentNear, obs::kParentIsTarget, obs::kAtTarget}) {
+    bound(flag_at, 1, 0.0f, 1.0f);
+  }
+  for (int slot = 0; slot < s.neighbours; ++slot) {
+    const int at = obs::kOwnSize + slot * obs::kNeighbourSize;
+    bound(at + obs::kSlotPosition, 2, -d, d);
+    for (const int flag_at : {obs::kSlotIsParent, obs::kSlotIsChild, obs::kSlotIsTargetParent, obs::kSlotPresent}) {
+      bound(at + flag_at, 1, 0.0f, 1.0f);
+    }
+  }
+  return b;
+}
 
 void write_observations(const SensedState& state, const ObservationSettings& settings, double tau,
                         std::span<float> out) {

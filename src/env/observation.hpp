@@ -1,5 +1,6 @@
 #pragma once
 #include <span>
+#include <vector>
 
 #include "env/configuration.hpp"
 #include "env/graph.hpp"
@@ -24,6 +25,17 @@ struct SensedState {
   std::span<const int> target_parents;
   std::span<const float> coordination;
 };
+
+/// The interval of each observation entry where write_observations guarantees one, and
+/// ±infinity elsewhere. Bounded: the flags, in [0, 1]; the coordination input, in
+/// [−π/2, π/2] (APPO's α lies in [−1, 1], CoPO's ψ in [−π/2, π/2]); the vector to the target
+/// parent and the neighbours' relative positions, in [−d, d] (they are written only within the
+/// sensing radius d). Unbounded: the goal vector, the velocities and the parent vector.
+struct ObservationBounds {
+  std::vector<float> low;
+  std::vector<float> high;
+};
+ObservationBounds observation_bounds(const ObservationSettings& s);
 
 /// Writes all N observations, row-major N x observation_size, into `out`.
 void write_observations(const SensedState& state, const ObservationSettings& settings, double tau,
