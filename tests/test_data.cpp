@@ -50,10 +50,12 @@ TEST(Data, EveryConsequencePresetNamesAllThreeConsequences) {
     EXPECT_TRUE(raw.at("faults").contains("latch_break_force")) << file;
     EXPECT_TRUE(raw.at("world").contains("restitution")) << file;
     EXPECT_TRUE(raw.at("reward").contains("c_c")) << file;
+    EXPECT_TRUE(raw.at("reward").contains("c_s")) << file;
     const EnvSettings loaded = load_env_settings(file, {});
     EXPECT_EQ(loaded.faults.latch_break_force, preset.break_force) << file;
     EXPECT_EQ(loaded.world.restitution, preset.restitution) << file;
     EXPECT_EQ(loaded.reward.c_c, preset.conflict_cost) << file;
+    EXPECT_EQ(loaded.reward.c_s, 0.0) << file << ": the presets predate the strain cost";
   }
 }
 

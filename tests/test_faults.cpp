@@ -66,6 +66,44 @@ TEST(Faults, OverloadedLatchBreaksAndItsDisintegrationIsLogged) {
   EXPECT_TRUE(strong.events().empty());
 }
 
+TEST(Faults, LatchStrainCostsTheModuleWhoseLatchIsPulled) {
+  // The same pull with and without the strain cost: positions agree step for step (the
+  // reward does not act on the physics), and the rewards differ by the cost alone.
+  EnvSettings plain = quiet();
+  EnvSettings strained = plain;
+  strained.reward.c_s = 1.0;
+  strained.reward.strain_onset = 0.0;
+  Env a(chain_task(), plain), b(chain_task(), strained);
+  a.reset(1);
+  b.reset(1);
+  const auto pull = drive_x(3, {1, 2});
+  for (int t = 0; t < 3; ++t) {
+    a.step(pull);
+    b.step(pull);
+  }
+  ASSERT_EQ(b.parents()[1], 0) << "the default break force holds this pull";
+  ASSERT_EQ(a.positions()[2], b.positions()[2]);
+  const double cost_0 = a.rewards()[0] - b.rewards()[0];
+  const double cost_1 = a.rewards()[1] - b.rewards()[1];
+  const double cost_2 = a.rewards()[2] - b.rewards()[2];
+  EXPECT_EQ(cost_0, 0.0) << "module 0 is the root: it has no latch of its own";
+  EXPECT_GT(cost_2, 0.0);
+  EXPECT_GT(cost_1, cost_2) << "1's latch carries both pulls";
+  EXPECT_LT(cost_1, 1.0) << "below the break force the cost is below c_s";
+
+  // Latches that cannot break carry no strain cost.
+  strained.faults.latch_break_force = 0.0;
+  plain.faults.latch_break_force = 0.0;
+  Env c(chain_task(), plain), d(chain_task(), strained);
+  c.reset(1);
+  d.reset(1);
+  for (int t = 0; t < 3; ++t) {
+    c.step(pull);
+    d.step(pull);
+  }
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(c.rewards()[i], d.rewards()[i]) << i;
+}
+
 TEST(Faults, SensorNoiseChangesObservationsOnly) {
   EnvSettings noisy = quiet();
   noisy.faults.sensor_noise = 0.1;

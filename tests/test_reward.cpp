@@ -124,7 +124,7 @@ TEST(WriteRewards, MatchesHandComputation) {
   s.c_t = 0.1;
   std::vector<float> r(3), mf(3);
   const double global =
-      write_rewards(initial, after, target, initial, before, now, goals, neighbours(now, 3.0), 0, s, r, mf);
+      write_rewards(initial, after, target, initial, before, now, goals, neighbours(now, 3.0), 0, {}, s, r, mf);
 
   // Module 0: mismatch 1 -> 0, denominator 1: top = 1. geo = 1 (moved 1 towards x = 2).
   const double r0 = 2.0 * 1.0 + 0.5 * 1.0 - 0.1;
@@ -158,14 +158,14 @@ TEST(WriteRewards, MeanFieldIsZeroWithoutNeighbours) {
   const std::vector<Vec2> goals{{5.0, 0.0}, {20.0, 0.0}};
   RewardSettings s;  // defaults: c_p = 1, c_q = 1, c_t = 0.01
   std::vector<float> r(2), mf(2, 99.0f);
-  const double global = write_rewards(none, none, none, none, before, now, goals, neighbours(now, 3.0), 0, s, r, mf);
+  const double global = write_rewards(none, none, none, none, before, now, goals, neighbours(now, 3.0), 0, {}, s, r, mf);
   EXPECT_FLOAT_EQ(r[0], 0.5f - 0.01f);
   EXPECT_FLOAT_EQ(r[1], -0.01f);
   EXPECT_EQ(mf[0], 0.0f);
   EXPECT_EQ(mf[1], 0.0f);
   EXPECT_NEAR(global, (0.49 - 0.01) / 2.0, 1e-12);
   // With a larger sensing radius they see each other.
-  write_rewards(none, none, none, none, before, now, goals, neighbours(now, 10.0), 0, s, r, mf);
+  write_rewards(none, none, none, none, before, now, goals, neighbours(now, 10.0), 0, {}, s, r, mf);
   EXPECT_FLOAT_EQ(mf[0], -0.01f);
   EXPECT_FLOAT_EQ(mf[1], 0.49f);
 }
@@ -179,11 +179,43 @@ TEST(WriteRewards, AltruismFromWrittenRewards) {
   RewardSettings s;
   s.c_t = 0.0;
   std::vector<float> r(2), mf(2);
-  write_rewards(none, none, none, none, before, now, goals, neighbours(now, 3.0), 0, s, r, mf);
+  write_rewards(none, none, none, none, before, now, goals, neighbours(now, 3.0), 0, {}, s, r, mf);
   EXPECT_NEAR(r[0], 0.2, 1e-6);
   EXPECT_NEAR(r[1], 0.0, 1e-6);
   EXPECT_NEAR(altruism_reward(r[1], mf[1], 0.5), 0.1, 1e-6);
   EXPECT_NEAR(altruism_reward(r[0], mf[0], -0.5), 0.2, 1e-6);
+}
+
+TEST(StrainCost, RampsFromTheOnsetToTheBreak) {
+  RewardSettings s;
+  EXPECT_EQ(strain_cost(0.9, s), 0.0) << "off by default";
+  s.c_s = 2.0;
+  s.strain_onset = 0.5;
+  EXPECT_EQ(strain_cost(0.0, s), 0.0);
+  EXPECT_EQ(strain_cost(0.5, s), 0.0);
+  EXPECT_DOUBLE_EQ(strain_cost(0.75, s), 1.0);  // 2 * (0.75 - 0.5) / 0.5
+  EXPECT_DOUBLE_EQ(strain_cost(1.0, s), 2.0);
+  EXPECT_DOUBLE_EQ(strain_cost(1.7, s), 2.0) << "a break costs c_s, and c_c as a conflict";
+  s.strain_onset = 0.0;
+  EXPECT_DOUBLE_EQ(strain_cost(0.25, s), 0.5);
+}
+
+TEST(WriteRewards, StrainIsChargedToTheStrainedModuleOnly) {
+  const LinkGraph none(3);
+  const std::vector<Vec2> at{{0.0, 0.0}, {1.0, 0.0}, {2.0, 0.0}};
+  RewardSettings s;
+  s.c_t = 0.0;
+  s.c_s = 1.0;
+  s.strain_onset = 0.5;
+  const std::vector<double> strain{0.0, 0.8, 1.2};
+  std::vector<float> r(3), mf(3);
+  write_rewards(none, none, none, none, at, at, at, neighbours(at, 1.5), 0, strain, s, r, mf);
+  EXPECT_EQ(r[0], 0.0f);
+  EXPECT_FLOAT_EQ(r[1], -0.6f);  // (0.8 - 0.5) / 0.5
+  EXPECT_FLOAT_EQ(r[2], -1.0f);
+  EXPECT_FLOAT_EQ(mf[0], -0.6f) << "the mean field carries it to the neighbours";
+  write_rewards(none, none, none, none, at, at, at, neighbours(at, 1.5), 0, {}, s, r, mf);
+  EXPECT_EQ(r[2], 0.0f) << "no strain given: latches cannot break";
 }
 
 }  // namespace

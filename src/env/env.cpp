@@ -29,6 +29,7 @@ Env::Env(std::shared_ptr<const Task> task, const EnvSettings& settings)
   velocities_.resize(n);
   sensed_.resize(n);
   neighbours_.resize(n);
+  latch_strain_.assign(n, 0.0);
   coordination_.assign(n, 0.0f);
   events_.reserve(256);
   step_collisions_.reserve(static_cast<std::size_t>(4) * n);
@@ -141,6 +142,8 @@ void Env::step(std::span<const float> actions) {
   for (const ConflictEvent& e : step_collisions_) log_conflict(e.kind, e.cause, e.other);
 
   if (faults.latch_break_force > 0) {
+    // Read before the breaks below release the latches that gave way.
+    for (int i = 0; i < n; ++i) latch_strain_[i] = world_->latch_force(i) / faults.latch_break_force;
     // Who struck which component is judged on the links as they were when struck.
     const LinkGraph struck = world_->links();
     for (int i = 0; i < n; ++i) {
@@ -156,8 +159,10 @@ void Env::step(std::span<const float> actions) {
 
   sense();
   global_reward_ = write_rewards(links_before, links(), task_->target_links, initial_links_, previous_positions_,
-                                 positions_, task_->goal, neighbours_, step_causes_, settings_.reward, out_.rewards,
-                                 out_.mean_field_rewards);
+                                 positions_, task_->goal, neighbours_, step_causes_,
+                                 faults.latch_break_force > 0 ? std::span<const double>(latch_strain_)
+                                                              : std::span<const double>(),
+                                 settings_.reward, out_.rewards, out_.mean_field_rewards);
   const ModuleMask complete = complete_modules(positions_, links(), *task_, settings_.episode.tau);
   completion_.update(step_, complete);
 

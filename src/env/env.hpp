@@ -112,6 +112,7 @@ class Env {
   EnvOutput out_;
   std::vector<Vec2> positions_, previous_positions_, velocities_, sensed_;
   std::vector<ModuleMask> neighbours_;
+  std::vector<double> latch_strain_;  ///< F / F_break of each module's latch in the step
   std::vector<float> coordination_;
   std::vector<ConflictEvent> events_;
   std::vector<ConflictEvent> step_collisions_;

@@ -33,18 +33,25 @@ void neighbour_masks(std::span<const Vec2> positions, double radius, std::span<M
   }
 }
 
+double strain_cost(double strain, const RewardSettings& settings) {
+  const double s0 = settings.strain_onset;
+  return settings.c_s * std::clamp((strain - s0) / (1.0 - s0), 0.0, 1.0);
+}
+
 double write_rewards(const LinkGraph& links_before, const LinkGraph& links_after,
                      const LinkGraph& target, const LinkGraph& initial,
                      std::span<const Vec2> positions_before, std::span<const Vec2> positions_after,
                      std::span<const Vec2> goals, std::span<const ModuleMask> neighbours,
-                     ModuleMask conflict_causes, const RewardSettings& settings, std::span<float> rewards,
-                     std::span<float> mean_field_rewards) {
+                     ModuleMask conflict_causes, std::span<const double> latch_strain,
+                     const RewardSettings& settings, std::span<float> rewards, std::span<float> mean_field_rewards) {
   const int n = static_cast<int>(goals.size());
+  const bool strained = settings.c_s > 0 && !latch_strain.empty();
   double total = 0;
   for (int i = 0; i < n; ++i) {
     const double r = settings.c_p * topological_reward(links_before, links_after, target, initial, i) +
                      settings.c_q * geometric_reward(positions_before[i], positions_after[i], goals[i]) -
-                     settings.c_t - ((conflict_causes & module_bit(i)) ? settings.c_c : 0.0);
+                     settings.c_t - ((conflict_causes & module_bit(i)) ? settings.c_c : 0.0) -
+                     (strained ? strain_cost(latch_strain[i], settings) : 0.0);
     rewards[i] = static_cast<float>(r);
     total += r;
   }

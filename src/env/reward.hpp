@@ -19,15 +19,21 @@ double geometric_reward(const Vec2& before, const Vec2& after, const Vec2& goal)
 /// The neighbourhood N_i of SPEC §4: modules j != i within `radius` of module i.
 void neighbour_masks(std::span<const Vec2> positions, double radius, std::span<ModuleMask> out);
 
+/// The latch-strain cost of a module whose latch carried `strain` = F / F_break in the step:
+/// c_s * clip((strain - s0) / (1 - s0), 0, 1).
+double strain_cost(double strain, const RewardSettings& settings);
+
 /// Writes the individual rewards (1) and mean-field rewards (5) of all modules and
 /// returns the global reward R^G. `neighbours` are the neighbourhoods after the step;
-/// `conflict_causes` the modules that caused a conflict in it, each charged c_c.
+/// `conflict_causes` the modules that caused a conflict in it, each charged c_c;
+/// `latch_strain` each module's F / F_break in the step (0 when free), charged strain_cost,
+/// or empty when no latch can break.
 double write_rewards(const LinkGraph& links_before, const LinkGraph& links_after,
                      const LinkGraph& target, const LinkGraph& initial,
                      std::span<const Vec2> positions_before, std::span<const Vec2> positions_after,
                      std::span<const Vec2> goals, std::span<const ModuleMask> neighbours,
-                     ModuleMask conflict_causes, const RewardSettings& settings, std::span<float> rewards,
-                     std::span<float> mean_field_rewards);
+                     ModuleMask conflict_causes, std::span<const double> latch_strain,
+                     const RewardSettings& settings, std::span<float> rewards, std::span<float> mean_field_rewards);
 
 /// Altruism reward (6): R^AS = R + alpha R^MF.
 inline double altruism_reward(double reward, double mean_field_reward, double alpha) {

@@ -45,6 +45,8 @@ struct EnvSettingsFields {
     visit("reward", "c_q", s.reward.c_q);
     visit("reward", "c_t", s.reward.c_t);
     visit("reward", "c_c", s.reward.c_c);
+    visit("reward", "c_s", s.reward.c_s);
+    visit("reward", "strain_onset", s.reward.strain_onset);
     visit("conflicts", "collision_speed", s.conflicts.collision_speed);
     visit("episode", "t_max", s.episode.t_max);
     visit("episode", "termination", s.episode.termination);
@@ -101,6 +103,10 @@ void validate(const EnvSettings& s) {
   }
   require_setting(s.reward.c_c >= 0 && std::isfinite(s.reward.c_c), "reward.c_c", "must be finite and >= 0 (0 = off)",
                   s.reward.c_c);
+  require_setting(s.reward.c_s >= 0 && std::isfinite(s.reward.c_s), "reward.c_s", "must be finite and >= 0 (0 = off)",
+                  s.reward.c_s);
+  require_setting(s.reward.strain_onset >= 0 && s.reward.strain_onset < 1, "reward.strain_onset", "must be in [0, 1)",
+                  s.reward.strain_onset);
   require_setting(s.conflicts.collision_speed > 0, "conflicts.collision_speed", "must be > 0", s.conflicts.collision_speed);
   require_setting(s.episode.t_max >= 1, "episode.t_max", "must be >= 1", s.episode.t_max);
   require_setting(s.episode.fixed_steps >= 1, "episode.fixed_steps", "must be >= 1", s.episode.fixed_steps);

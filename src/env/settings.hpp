@@ -66,6 +66,13 @@ struct RewardSettings {
   /// 3 is the controller study's recipe with residual control (docs/results.md); the
   /// presets of data/configs/ name their own.
   double c_c = 3.0;
+  /// Latch-strain cost c_s (ffr's shaping, not in SPEC): R_i - c_s * clip((F_i / F_break - s0)
+  /// / (1 - s0), 0, 1) for a latched module i whose latch carried the peak force F_i in the
+  /// step, F_break = faults.latch_break_force; it warns of a break before it happens. 0 = off;
+  /// off as well when latches do not break (F_break = 0).
+  double c_s = 0.0;
+  /// s0: the strain F / F_break at which the latch-strain cost starts, in [0, 1).
+  double strain_onset = 0.5;
 };
 
 /// Conflict detection (SPEC §5).
