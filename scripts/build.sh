@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Configures and builds ffr. Usage: scripts/build.sh [BUILD_DIR] [extra cmake args...]
-# Options not given keep the build folder's cached values, so scripts/demo.sh and
-# scripts/test.sh share one build without rebuilding each other.
+# Warnings in project code are errors (FFR_WERROR, as CI builds; a later -DFFR_WERROR=OFF
+# overrides it). scripts/demo.sh and scripts/test.sh configure build/ alike, so the second of
+# the README's two commands reuses the first one's build and rebuilds nothing.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$root/build}
 shift || true
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DFFR_WERROR=ON "$@" >/dev/null
 cmake --build "$build" -j "$(nproc)"

@@ -11,7 +11,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 sanitize=${FFR_SANITIZE:-0}
 case "$sanitize" in
   0)
-    "$root/scripts/build.sh" "$root/build" -DFFR_WERROR=ON
+    "$root/scripts/build.sh" "$root/build"
     ctest --test-dir "$root/build" --output-on-failure -j "$(nproc)"
     # The Python binding's tests, on Debian's interpreter (docs/python.md).
     PYTHONPATH="$root/build/python" FFR_SOURCE_DIR="$root" /usr/bin/python3 -m pytest -q -p no:cacheprovider \
@@ -19,7 +19,7 @@ case "$sanitize" in
     "$root/scripts/fuzz.sh" all "${FFR_FUZZ_SECONDS:-20}"
     ;;
   1)
-    "$root/scripts/build.sh" "$root/build-sanitize" -DFFR_WERROR=ON -DFFR_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    "$root/scripts/build.sh" "$root/build-sanitize" -DFFR_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
       -DFFR_BUILD_BENCH=OFF
     ctest --test-dir "$root/build-sanitize" --output-on-failure -j "$(nproc)"
     ;;
