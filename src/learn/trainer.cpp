@@ -167,8 +167,7 @@ nlohmann::json Trainer::iterate() {
   const auto start = std::chrono::steady_clock::now();
   Buffers& buf = *buffers_;
   nlohmann::json row;
-  collect(buf, row);
-  const int used = row["steps"].get<int>();
+  const int used = collect(buf, row);
   const int a = buf.agents;
   const auto critics = method_->critics();
   const int heads = static_cast<int>(critics.size());
@@ -229,7 +228,7 @@ nlohmann::json Trainer::iterate() {
   return row;
 }
 
-void Trainer::collect(Buffers& buf, nlohmann::json& row) {
+int Trainer::collect(Buffers& buf, nlohmann::json& row) {
   begin_rollout(buf);
   int t = 0;
   for (; t < buf.steps && any_world_running(); ++t) {
@@ -249,6 +248,7 @@ void Trainer::collect(Buffers& buf, nlohmann::json& row) {
   }
   write_critic_inputs(buf, t);
   summarise_rollout(buf, t, row);
+  return t;
 }
 
 void Trainer::begin_rollout(Buffers& buf) {

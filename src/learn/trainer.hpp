@@ -58,7 +58,8 @@ class Trainer {
  private:
   struct Buffers;
   // One rollout of every world to its end (collect), in the order it happens.
-  void collect(Buffers& buf, nlohmann::json& row);
+  // Returns the rollout length: the steps stored, until every world ended its episode.
+  int collect(Buffers& buf, nlohmann::json& row);
   void begin_rollout(Buffers& buf);
   bool any_world_running() const;
   void store_state(Buffers& buf, int t) const;
