@@ -51,12 +51,12 @@ except ImportError:
     _ParallelBase = object
 
 
-def _checked_seed(seed, name="seed"):
+def _checked_seed(seed):
     """``seed`` as an int in [0, 2**64), the seeds ffr's runs take; ValueError otherwise."""
     if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer)):
-        raise ValueError(f"{name} must be an integer in [0, 2**64), got {seed!r}")
+        raise ValueError(f"seed must be an integer in [0, 2**64), got {seed!r}")
     if not 0 <= int(seed) < 2**64:
-        raise ValueError(f"{name} must be an integer in [0, 2**64), got {seed}: it does not fit in 64 bits")
+        raise ValueError(f"seed must be an integer in [0, 2**64), got {seed}: it does not fit in 64 bits")
     return int(seed)
 
 

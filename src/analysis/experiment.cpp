@@ -213,21 +213,16 @@ std::vector<std::string> Experiment::method_policies(const PolicySource& source,
   RunSettings settings{env, source.learn};
   settings.learn.algo = source.method;
   validate(settings.learn);
-  if (const std::vector<std::string> missing = missing_policies(source, env);
-      !missing.empty() && !source.train_missing) {
+  const std::vector<std::string> missing = missing_policies(source, env);
+  if (!missing.empty() && !source.train_missing) {
     throw Error("no trained policy for " + joined(missing) + " in " + source.policies +
                 " (train them with ffr train, or pass --train-missing)");
   }
-  const auto start_of = [&](std::uint64_t seed) {
-    return policy_dir(source.init_from, source.method, env.task.name, seed);
-  };
   if (!source.init_from.empty()) {
+    // A run to be trained starts from the folder of the same name in init_from.
     std::vector<std::string> absent;
-    for (const std::uint64_t seed : source.seeds) {
-      if (!fs::exists(checkpoint_file(policy_dir(source.policies, source.method, env.task.name, seed))) &&
-          !fs::exists(checkpoint_file(start_of(seed)))) {
-        absent.push_back(fs::path(start_of(seed)).filename().string());
-      }
+    for (const std::string& name : missing) {
+      if (!fs::exists(checkpoint_file((fs::path(source.init_from) / name).string()))) absent.push_back(name);
     }
     if (!absent.empty()) throw Error("no run to start from for " + joined(absent) + " in " + source.init_from);
   }
@@ -237,7 +232,9 @@ std::vector<std::string> Experiment::method_policies(const PolicySource& source,
     const std::string dir = dirs.emplace_back(policy_dir(source.policies, source.method, env.task.name, seed));
     bool finished = true;
     if (!fs::exists(checkpoint_file(dir))) {
-      if (!source.init_from.empty()) settings.learn.init_from = start_of(seed);
+      if (!source.init_from.empty()) {
+        settings.learn.init_from = policy_dir(source.init_from, source.method, env.task.name, seed);
+      }
       finished = train(dir, seed, &settings);
     } else if (const CheckpointInfo info = read_info(dir);
                source.train_missing && info.agent_steps < run_settings_from_json(info.settings).learn.steps) {

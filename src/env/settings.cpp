@@ -101,10 +101,9 @@ void validate(const EnvSettings& s) {
                                    std::pair{"reward.c_t", s.reward.c_t}}) {
     require_setting(std::isfinite(value), key, "must be finite", value);
   }
-  require_setting(s.reward.c_c >= 0 && std::isfinite(s.reward.c_c), "reward.c_c", "must be finite and >= 0 (0 = off)",
-                  s.reward.c_c);
-  require_setting(s.reward.c_s >= 0 && std::isfinite(s.reward.c_s), "reward.c_s", "must be finite and >= 0 (0 = off)",
-                  s.reward.c_s);
+  for (const auto& [key, value] : {std::pair{"reward.c_c", s.reward.c_c}, std::pair{"reward.c_s", s.reward.c_s}}) {
+    require_setting(value >= 0 && std::isfinite(value), key, "must be finite and >= 0 (0 = off)", value);
+  }
   require_setting(s.reward.strain_onset >= 0 && s.reward.strain_onset < 1, "reward.strain_onset", "must be in [0, 1)",
                   s.reward.strain_onset);
   require_setting(s.conflicts.collision_speed > 0, "conflicts.collision_speed", "must be > 0", s.conflicts.collision_speed);
