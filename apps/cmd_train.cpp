@@ -1,5 +1,6 @@
 #include <cstdio>
 
+#include "analysis/process_group.hpp"
 #include "analysis/training_run.hpp"
 #include "commands.hpp"
 #include "core/error.hpp"
@@ -22,9 +23,11 @@ struct TrainCommand {
 
 void TrainCommand::operator()() const {
   if (out.empty() && resume.empty()) throw Error("train needs --out (a new run) or --resume (a run folder)");
+  // Under mpirun the ranks share this one training (data-parallel; docs/scaling.md).
+  const ProcessGroup& group = ProcessGroup::world();
   TrainingOutcome outcome;
   if (!resume.empty()) {
-    outcome = resume_run(resume, stop_on_signal(), true);
+    outcome = resume_run(resume, stop_on_signal(), true, group);
   } else {
     std::vector<std::string> overrides = options.all_overrides();
     if (!algo.empty()) overrides.push_back("learn.algo=" + algo);
@@ -35,8 +38,9 @@ void TrainCommand::operator()() const {
     if (!base.empty() || !warm_start.empty()) overrides.push_back("learn.base=" + (base.empty() ? "none" : base));
     if (!init_from.empty()) overrides.push_back("learn.init_from=" + init_from);
     outcome = train_new_run(load_run_settings(options.config, overrides), seed, out,
-                            overwrite.existing(), stop_on_signal(), true);
+                            overwrite.existing(), stop_on_signal(), true, group);
   }
+  if (!group.is_root()) return;
   const std::string dir = resume.empty() ? out : resume;
   if (!outcome.finished) {
     std::fprintf(stderr, "interrupted: checkpoint saved at iteration %d; continue with: ffr train --resume %s\n",

@@ -215,7 +215,7 @@ TEST(Residual, ACheckpointWrittenBeforeResidualControlActsAlone) {
   const RunSettings s = tiny("ippo1", "none", 6);
   const fs::path dir = scratch("before_residual");
   Trainer t(s, 1, dir.string());
-  CheckpointInfo info{1, 0, 0, 0.0, 77, 6, run_settings_to_json(s), "", {}};
+  CheckpointInfo info{1, 0, 0, 0.0, 77, 6, run_settings_to_json(s), "", {}, {}};
   info.settings["learn"].erase("base");
   std::ostringstream rng;
   rng << Rng(1);

@@ -121,7 +121,7 @@ TEST(Training, CheckpointWithMalformedMetadataIsNamed) {
   const RunSettings s = tiny("ippo1");
   Trainer t(s, 3, dir.string());
   const std::string file = (dir / "checkpoint.pt").string();
-  const CheckpointInfo good{3, 0, 0, 0.0, observation_size(s.env.observation), 6, run_settings_to_json(s), "", {}};
+  const CheckpointInfo good{3, 0, 0, 0.0, observation_size(s.env.observation), 6, run_settings_to_json(s), "", {}, {}};
   write_checkpoint(file, good, t.learner());
   EXPECT_NO_THROW(PolicyController(file, true, 0));
   const auto refused = [&](const CheckpointInfo& info, const std::string& fragment) {

@@ -161,3 +161,151 @@ TEST(Mpi, ARankKilledMidSweepStopsTheJobAndARerunReusesWhatFinished) {
 }
 
 }  // namespace
+
+// One training shared among ranks (data-parallel PPO, docs/scaling.md).
+namespace {
+
+/// A tiny training: 6 modules, 40-step episodes, 4 worlds, a checkpoint every iteration.
+std::string tiny_train(const fs::path& out, int steps = 3000, const std::string& extra = "") {
+  return std::string(FFR_BINARY) +
+         " train --task r2t --modules 6 --set episode.t_max=40 --set learn.worlds=4 --set learn.env_threads=1"
+         " --set learn.hidden=16 --set learn.minibatch=64 --set learn.checkpoint_every=1 --seed 5 --steps " +
+         std::to_string(steps) + " " + extra + " --out " + out.string();
+}
+
+/// metrics.csv without its wall-clock columns, which no two runs share.
+std::string learning_columns(const fs::path& run) {
+  std::istringstream in(read_text(run / "metrics.csv"));
+  std::string line, kept;
+  std::vector<bool> keep;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+    if (keep.empty()) {
+      for (const std::string& name : cells) keep.push_back(name != "wall_seconds" && name.rfind("comm_", 0) != 0);
+    }
+    for (std::size_t c = 0; c < cells.size() && c < keep.size(); ++c) {
+      if (keep[c]) kept += cells[c] + ",";
+    }
+    kept += "\n";
+  }
+  return kept;
+}
+
+/// The pid of the launcher whose command line mentions `marker`, or -1.
+pid_t launcher_pid(const std::string& marker) {
+  for (const fs::directory_entry& entry : fs::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.empty() || !std::all_of(name.begin(), name.end(), ::isdigit)) continue;
+    const std::string command = read_text(entry.path() / "cmdline");
+    if (command.rfind(FFR_MPIEXEC, 0) == 0 && command.find(marker) != std::string::npos) return std::stoi(name);
+  }
+  return -1;
+}
+
+/// The iteration of the checkpoint in `run` (0 when there is none yet), from its metrics.
+int checkpointed_iterations(const fs::path& run) {
+  std::istringstream in(read_text(run / "metrics.csv"));
+  int rows = -1;
+  for (std::string line; std::getline(in, line);) ++rows;
+  return std::max(rows, 0);
+}
+
+/// Starts `job` in the background, waits until `run` has `iterations` checkpointed, sends
+/// `signal` to the process `victim` finds, and returns everything the job printed and its status.
+template <class Victim>
+Outcome interrupt(const std::string& job, const fs::path& run, int iterations, int signal, Victim victim) {
+  FILE* pipe = popen((job + " 2>&1").c_str(), "r");
+  pid_t pid = -1;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while ((pid < 0 || checkpointed_iterations(run) < iterations) && std::chrono::steady_clock::now() < deadline) {
+    if (pid < 0) pid = victim();
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (pid > 0) ::kill(pid, signal);
+  std::string output;
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) output += buffer;
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, pid > 0 ? output : "the victim never appeared\n" + output};
+}
+
+TEST(MpiTrain, TwoRanksRepeatBitForBitAndOneRankIsThePlainRun) {
+  if (std::string(FFR_MPIEXEC).empty()) GTEST_SKIP() << "built without MPI";
+  const fs::path dir = fs::temp_directory_path() / ("ffr_mpi_train_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  for (const char* run : {"a", "b"}) {
+    const Outcome two = shell(mpirun(2) + tiny_train(dir / run));
+    ASSERT_EQ(two.status, 0) << two.output;
+    EXPECT_THAT(two.output, HasSubstr("data-parallel over 2 processes: 2 worlds each")) << two.output;
+  }
+  EXPECT_EQ(learning_columns(dir / "a"), learning_columns(dir / "b"));
+  const nlohmann::json settings = nlohmann::json::parse(read_text(dir / "a" / "settings.json"));
+  EXPECT_EQ(settings.at("processes"), 2);
+  EXPECT_EQ(settings.at("settings").at("learn").at("worlds"), 4) << "learn.worlds is the total";
+  const std::string header = read_text(dir / "a" / "metrics.csv").substr(0, 400);
+  EXPECT_THAT(header, HasSubstr("comm_bytes"));
+
+  const Outcome one = shell(mpirun(1) + tiny_train(dir / "one"));
+  ASSERT_EQ(one.status, 0) << one.output;
+  const Outcome plain = shell(tiny_train(dir / "plain"));
+  ASSERT_EQ(plain.status, 0) << plain.output;
+  EXPECT_EQ(learning_columns(dir / "one"), learning_columns(dir / "plain"));
+  EXPECT_NE(learning_columns(dir / "a"), learning_columns(dir / "plain")) << "the second rank draws its own actions";
+  fs::remove_all(dir);
+}
+
+TEST(MpiTrain, WorldsThatDoNotDivideAmongTheRanksAreRefusedOnce) {
+  if (std::string(FFR_MPIEXEC).empty()) GTEST_SKIP() << "built without MPI";
+  const fs::path dir = fs::temp_directory_path() / ("ffr_mpi_divide_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const Outcome refused = shell(mpirun(2) + tiny_train(dir / "run", 3000, "--set learn.worlds=3"));
+  EXPECT_NE(refused.status, 0) << refused.output;
+  const std::string message = "learn.worlds = 3 does not divide among 2 processes";
+  EXPECT_THAT(refused.output, HasSubstr(message));
+  EXPECT_EQ(refused.output.find(message), refused.output.rfind(message)) << "printed once\n" << refused.output;
+  EXPECT_FALSE(fs::exists(dir / "run" / "settings.json"));
+  fs::remove_all(dir);
+}
+
+TEST(MpiTrain, InterruptingTheLauncherSavesOnceAndTheResumeRejoinsTheUninterruptedRun) {
+  if (std::string(FFR_MPIEXEC).empty()) GTEST_SKIP() << "built without MPI";
+  const fs::path dir = fs::temp_directory_path() / ("ffr_mpi_stop_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const Outcome straight = shell(mpirun(2) + tiny_train(dir / "straight", 30000));
+  ASSERT_EQ(straight.status, 0) << straight.output;
+  const std::string run = (dir / "run").string();
+  const Outcome stopped = interrupt(mpirun(2) + tiny_train(run, 30000), run, 3, SIGINT, [&] { return launcher_pid(run); });
+  const std::string saved = "interrupted: checkpoint saved at iteration";
+  ASSERT_THAT(stopped.output, HasSubstr(saved));
+  EXPECT_EQ(stopped.output.find(saved), stopped.output.rfind(saved)) << "saved once\n" << stopped.output;
+
+  const Outcome wrong = shell(mpirun(1) + std::string(FFR_BINARY) + " train --resume " + run);
+  EXPECT_NE(wrong.status, 0);
+  EXPECT_THAT(wrong.output, HasSubstr("was trained on 2 processes and resumes on as many (this job has 1)"));
+  const Outcome resumed = shell(mpirun(2) + std::string(FFR_BINARY) + " train --resume " + run);
+  ASSERT_EQ(resumed.status, 0) << resumed.output;
+  EXPECT_EQ(learning_columns(run), learning_columns(dir / "straight"));
+  fs::remove_all(dir);
+}
+
+TEST(MpiTrain, ARankKilledMidTrainingStopsTheJobAndTheCheckpointStillResumes) {
+  if (std::string(FFR_MPIEXEC).empty()) GTEST_SKIP() << "built without MPI";
+  const fs::path dir = fs::temp_directory_path() / ("ffr_mpi_killed_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const Outcome straight = shell(mpirun(2) + tiny_train(dir / "straight", 30000));
+  ASSERT_EQ(straight.status, 0) << straight.output;
+  const std::string run = (dir / "run").string();
+  const Outcome killed = interrupt(mpirun(2) + tiny_train(run, 30000), run, 3, SIGKILL, [&] { return rank_pid(1, run); });
+  EXPECT_NE(killed.status, 0) << killed.output;
+  EXPECT_THAT(killed.output, HasSubstr("process rank 1")) << killed.output;
+  EXPECT_THAT(killed.output, HasSubstr("signal 9")) << killed.output;
+
+  const Outcome resumed = shell(mpirun(2) + std::string(FFR_BINARY) + " train --resume " + run);
+  ASSERT_EQ(resumed.status, 0) << resumed.output;
+  EXPECT_EQ(learning_columns(run), learning_columns(dir / "straight"));
+  fs::remove_all(dir);
+}
+
+}  // namespace

@@ -111,6 +111,41 @@ std::string ProcessGroup::broadcast(const std::string& value) const {
 #endif
 }
 
+void ProcessGroup::count(std::chrono::steady_clock::time_point start, std::size_t bytes) const {
+  traffic_.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  traffic_.bytes += static_cast<double>(bytes);
+}
+
+void ProcessGroup::sum(std::span<float> values) const {
+  if (size_ == 1) return;
+#ifdef FFR_HAVE_MPI
+  const auto start = std::chrono::steady_clock::now();
+  MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_FLOAT, MPI_SUM, MPI_COMM_WORLD);
+  count(start, values.size_bytes());
+#endif
+}
+
+std::vector<double> ProcessGroup::all_gather(std::span<const double> mine) const {
+  if (size_ == 1) return {mine.begin(), mine.end()};
+  std::vector<double> all(mine.size() * static_cast<std::size_t>(size_));
+#ifdef FFR_HAVE_MPI
+  const auto start = std::chrono::steady_clock::now();
+  MPI_Allgather(mine.data(), static_cast<int>(mine.size()), MPI_DOUBLE, all.data(), static_cast<int>(mine.size()),
+                MPI_DOUBLE, MPI_COMM_WORLD);
+  count(start, mine.size_bytes());
+#endif
+  return all;
+}
+
+void ProcessGroup::broadcast(std::span<float> values) const {
+  if (size_ == 1) return;
+#ifdef FFR_HAVE_MPI
+  const auto start = std::chrono::steady_clock::now();
+  MPI_Bcast(values.data(), static_cast<int>(values.size()), MPI_FLOAT, 0, MPI_COMM_WORLD);
+  count(start, is_root() ? values.size_bytes() : 0);
+#endif
+}
+
 bool mpi_available() {
 #ifdef FFR_HAVE_MPI
   return true;

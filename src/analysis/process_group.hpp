@@ -2,25 +2,27 @@
 // The processes an analysis runs on: this one alone, or the ranks of an MPI job
 // (`mpirun -np K ffr sweep-alpha ...`). MPI is initialised only when the process was
 // started by an MPI launcher and the build has MPI, so a plain `ffr` never touches it.
-// docs/analysis.md ("Scale-out") explains how the work is shared.
+// docs/analysis.md ("Scale-out") explains how analyses share their work, docs/scaling.md
+// how one training is shared (the group is its Collective).
+#include <chrono>
 #include <cstddef>
 #include <functional>
 #include <string>
 #include <vector>
 
 #include "core/error.hpp"
+#include "learn/collective.hpp"
 
 namespace ffr {
 
-class ProcessGroup {
+class ProcessGroup final : public Collective {
  public:
   /// The group of this process, set up on the first call (MPI_Init under a launcher) and
   /// finished at exit (MPI_Finalize).
   static ProcessGroup& world();
 
-  int rank() const { return rank_; }
-  int size() const { return size_; }
-  bool is_root() const { return rank_ == 0; }
+  int rank() const override { return rank_; }
+  int size() const override { return size_; }
   /// Whether work item `item` of a list is this rank's: items are dealt round-robin.
   bool owns(std::size_t item) const { return item % static_cast<std::size_t>(size_) == static_cast<std::size_t>(rank_); }
 
@@ -36,14 +38,24 @@ class ProcessGroup {
                const std::function<std::string()>& report) const;
 
   /// Every rank's `mine`, in rank order, at the root; an empty list elsewhere. Collective.
-  std::vector<std::string> gather(const std::string& mine) const;
+  std::vector<std::string> gather(const std::string& mine) const override;
   /// The root's `value` at every rank. Collective.
-  std::string broadcast(const std::string& value) const;
+  std::string broadcast(const std::string& value) const override;
+
+  // Collective, over MPI_COMM_WORLD.
+  void sum(std::span<float> values) const override;
+  std::vector<double> all_gather(std::span<const double> mine) const override;
+  void broadcast(std::span<float> values) const override;
+  Traffic traffic() const override { return traffic_; }
 
  private:
   ProcessGroup();
+  /// Counts one call's payload and its time from `start` on.
+  void count(std::chrono::steady_clock::time_point start, std::size_t bytes) const;
+
   int rank_ = 0;
   int size_ = 1;
+  mutable Traffic traffic_;
 };
 
 /// A rank's failure as every rank of share() learns it: the same message everywhere, so

@@ -9,10 +9,11 @@
 namespace ffr {
 
 BatchEnv::BatchEnv(std::shared_ptr<const Task> task, const EnvSettings& settings, int worlds, int threads,
-                   std::uint64_t seed)
+                   std::uint64_t seed, int first_world)
     : modules_(task->size()),
       observation_size_(ffr::observation_size(settings.observation)),
       seed_(seed),
+      first_world_(first_world),
       pool_(std::clamp(threads, 1, std::max(1, worlds))) {
   if (worlds < 1) throw Error("the number of worlds must be at least 1, got " + std::to_string(worlds));
   if (threads < 1) throw Error("the number of threads must be at least 1, got " + std::to_string(threads));
@@ -42,7 +43,7 @@ void BatchEnv::reset(std::uint64_t round) {
     const int begin = shard * worlds() / pool_.threads(), end = (shard + 1) * worlds() / pool_.threads();
     for (int b = begin; b < end; ++b) {
       episode_index_[b] = round;
-      envs_[b].reset(episode_seed(seed_, b, round));
+      envs_[b].reset(episode_seed(seed_, first_world_ + b, round));
       dones_[b] = truncations_[b] = 0;
       global_rewards_[b] = 0.0f;
       set_active(b);
@@ -93,7 +94,7 @@ void BatchEnv::restart_world(int b) {
   std::array<float, kMaxModules> reward{}, mean_field{};
   std::copy_n(rewards_.begin() + first_agent, modules_, reward.begin());
   std::copy_n(mean_field_rewards_.begin() + first_agent, modules_, mean_field.begin());
-  envs_[b].reset(episode_seed(seed_, b, ++episode_index_[b]));
+  envs_[b].reset(episode_seed(seed_, first_world_ + b, ++episode_index_[b]));
   std::copy_n(reward.begin(), modules_, rewards_.begin() + first_agent);
   std::copy_n(mean_field.begin(), modules_, mean_field_rewards_.begin() + first_agent);
 }

@@ -17,15 +17,18 @@ namespace ffr {
 /// once: done(b) says so for one step and final_metrics(b) keeps the finished figures.
 class BatchEnv {
  public:
+  /// `first_world`: the run-wide index of world 0 here, for a process that steps worlds
+  /// first_world, first_world + 1, ... of a larger set (data-parallel training); episode
+  /// seeds follow the run-wide index.
   BatchEnv(std::shared_ptr<const Task> task, const EnvSettings& settings, int worlds,
-           int threads, std::uint64_t seed);
+           int threads, std::uint64_t seed, int first_world = 0);
 
   int worlds() const { return static_cast<int>(envs_.size()); }
   int modules() const { return modules_; }
   int observation_size() const { return observation_size_; }
   int agents() const { return worlds() * modules_; }
 
-  /// Resets every world b to episode `round`, seeded episode_seed(seed, b, round).
+  /// Resets every world b to episode `round`, seeded episode_seed(seed, first_world + b, round).
   void reset(std::uint64_t round = 0);
   /// With auto-reset off, a finished world keeps its final state (Env::step ignores it)
   /// until the next reset(); learners that collect whole episodes per round use this.
@@ -59,6 +62,7 @@ class BatchEnv {
   int modules_;
   int observation_size_;
   std::uint64_t seed_;
+  int first_world_;
   std::vector<Env> envs_;
   std::vector<std::uint64_t> episode_index_;
   std::vector<float> observations_, rewards_, mean_field_rewards_, global_rewards_;

@@ -67,6 +67,9 @@ CheckpointInfo parse_info(const std::string& path, const nlohmann::json& meta) {
     info.settings["learn"]["base"] = "none";
   }
   info.rng_state = field<std::string>(meta, "rng_state", malformed);
+  if (meta.contains("other_rng_states")) {
+    info.other_rng_states = field<std::vector<std::string>>(meta, "other_rng_states", malformed);
+  }
   info.history = field<std::vector<nlohmann::json>>(meta, "history", malformed);
   // The networks are built from these before any tensor is read, so they are checked first:
   // a corrupt size would otherwise allocate without bound.
@@ -108,6 +111,7 @@ void write_checkpoint(const std::string& path, const CheckpointInfo& info, const
                                {"modules", info.modules},
                                {"settings", info.settings},
                                {"rng_state", info.rng_state},
+                               {"other_rng_states", info.other_rng_states},
                                {"history", info.history}};
   archive.write("meta", c10::IValue(meta.dump()));
   learner.save(archive);

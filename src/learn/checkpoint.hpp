@@ -21,8 +21,11 @@ struct CheckpointInfo {
   int observation_size = 0;
   int modules = 0;          ///< the task's module count (the size of per-module parameters)
   nlohmann::json settings;  ///< the run's resolved settings
-  std::string rng_state;    ///< the learner's generator
+  std::string rng_state;    ///< the learner's generator (the root's, in a data-parallel run)
   std::vector<nlohmann::json> history;  ///< metrics rows so far
+  /// A data-parallel run's other processes' generators, ranks 1, 2, ...: the run resumes on
+  /// 1 + their number of processes. Empty for a run of one process.
+  std::vector<std::string> other_rng_states;
 };
 
 /// Writes the checkpoint atomically (temporary file, then rename).

@@ -1,6 +1,8 @@
 #include "learn/ppo.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 
 #include "learn/actor_score.hpp"
 
@@ -28,13 +30,60 @@ std::vector<double> initial_log_std(const LearnSettings& s) {
 /// A residual correction starts at exactly zero, so the untrained policy is its base.
 double actor_out_gain(const LearnSettings& s) { return residual(s) ? 0.0 : 0.01; }
 
-/// Calls fn(indices) for every minibatch of `epochs` shuffled passes over n samples.
+/// Calls fn(j, indices) for minibatch j of each of `epochs` shuffled passes over this
+/// process's samples, cut into the shared plan's minibatches (empty past its samples).
 template <class Fn>
-void for_each_minibatch(long n, int size, int epochs, Rng& rng, Fn fn) {
+void for_each_minibatch(const MinibatchPlan& plan, int epochs, Rng& rng, Fn fn) {
+  const long n = plan.local_samples();
   for (int epoch = 0; epoch < epochs; ++epoch) {
     const torch::Tensor order = permutation(n, rng);
-    for (long start = 0; start < n; start += size) fn(order.slice(0, start, std::min(n, start + size)));
+    for (long j = 0; j < plan.count(); ++j) {
+      fn(j, order.slice(0, std::min(n, j * plan.size), std::min(n, (j + 1) * plan.size)));
+    }
   }
+}
+
+/// The moments of `x` over every process: each process's, merged in rank order.
+Moments global_moments(const torch::Tensor& x, const Collective& group) {
+  const Moments mine = moments_of(x);
+  if (group.size() == 1) return mine;
+  const std::vector<double> all = group.all_gather(std::array{mine.count, mine.mean, mine.m2});
+  Moments total{all[0], all[1], all[2]};
+  for (std::size_t r = 3; r < all.size(); r += 3) total = merge(total, {all[r], all[r + 1], all[r + 2]});
+  return total;
+}
+
+/// Sums `tensors` (float) elementwise over the processes in place, through one flat buffer.
+void sum_over_processes(const std::vector<torch::Tensor>& tensors, const Collective& group, std::vector<float>& flat) {
+  if (group.size() == 1) return;
+  std::size_t size = 0;
+  for (const torch::Tensor& t : tensors) size += static_cast<std::size_t>(t.numel());
+  flat.resize(size);
+  std::size_t at = 0;
+  for (const torch::Tensor& t : tensors) {
+    torch::from_blob(flat.data() + at, t.sizes()).copy_(t);
+    at += static_cast<std::size_t>(t.numel());
+  }
+  group.sum(flat);
+  at = 0;
+  for (const torch::Tensor& t : tensors) {
+    torch::NoGradGuard no_grad;
+    t.copy_(torch::from_blob(flat.data() + at, t.sizes()));
+    at += static_cast<std::size_t>(t.numel());
+  }
+}
+
+/// The gradients of `parameters`, summed over the processes (a process whose minibatch
+/// was empty gives zeros).
+void sum_gradients(const std::vector<torch::Tensor>& parameters, const Collective& group, std::vector<float>& flat) {
+  if (group.size() == 1) return;
+  std::vector<torch::Tensor> grads;
+  grads.reserve(parameters.size());
+  for (torch::Tensor p : parameters) {
+    if (!p.grad().defined()) p.mutable_grad() = torch::zeros_like(p);
+    grads.push_back(p.grad());
+  }
+  sum_over_processes(grads, group, flat);
 }
 
 }  // namespace
@@ -51,10 +100,34 @@ torch::Tensor clipped_surrogate_loss(const torch::Tensor& log_probs, const torch
   return clipped_surrogate_terms(log_probs, old_log_probs, advantages, clip).mean();
 }
 
-Standardized standardize(const torch::Tensor& x) {
-  const double mean = x.numel() > 0 ? x.mean().item<double>() : 0.0;
-  const double std = x.numel() > 1 ? std::max(x.std().item<double>(), 1e-4) : 1.0;
-  return {(x - mean) / std, mean, std};
+Standardized standardize(const torch::Tensor& x, const Collective& group) {
+  if (group.size() == 1) {
+    const double mean = x.numel() > 0 ? x.mean().item<double>() : 0.0;
+    const double std = x.numel() > 1 ? std::max(x.std().item<double>(), 1e-4) : 1.0;
+    return {(x - mean) / std, mean, std};
+  }
+  const Moments m = global_moments(x, group);
+  const double std = m.count > 1 ? std::max(std::sqrt(m.m2 / (m.count - 1)), 1e-4) : 1.0;
+  return {(x - m.mean) / std, m.mean, std};
+}
+
+MinibatchPlan::MinibatchPlan(long local_samples, int minibatch, const Collective& group)
+    : size(minibatch / group.size()) {
+  const double mine = static_cast<double>(local_samples);
+  for (const double n : group.all_gather(std::span(&mine, 1))) samples.push_back(static_cast<long>(n));
+  rank = group.rank();
+}
+
+long MinibatchPlan::count() const {
+  long most = 0;
+  for (const long n : samples) most = std::max(most, (n + size - 1) / size);
+  return most;
+}
+
+long MinibatchPlan::rows(long j) const {
+  long total = 0;
+  for (const long n : samples) total += std::clamp(n - j * size, 0L, size);
+  return total;
 }
 
 torch::Tensor permutation(long n, Rng& rng) {
@@ -67,9 +140,11 @@ torch::Tensor permutation(long n, Rng& rng) {
   return torch::tensor(order, torch::kLong);
 }
 
-PpoLearner::PpoLearner(const LearnSettings& settings, Method& method, int observation_size, int critic_input_size)
+PpoLearner::PpoLearner(const LearnSettings& settings, Method& method, int observation_size, int critic_input_size,
+                       const Collective& group)
     : s_(settings),
       method_(method),
+      group_(group),
       exact_meta_gradient_(exact_meta_gradient(parse_meta_estimator(settings.meta_estimator), method)),
       actor_(observation_size, settings.hidden, settings.layers, initial_log_std(settings),
              actor_out_gain(settings)) {
@@ -104,16 +179,16 @@ torch::Tensor PpoLearner::values(const torch::Tensor& critic_input) {
 }
 
 nlohmann::json PpoLearner::update(const SampleBatch& b, Rng& rng, const CloningTerm& cloning, bool train_actor) {
-  const long n = b.size();
   const int heads = static_cast<int>(critics_.size());
+  const MinibatchPlan plan(b.size(), s_.minibatch, group_);
   Standardized policy_advantage;
   {
     torch::NoGradGuard no_grad;
-    policy_advantage = standardize(method_.policy_advantage({b.advantages, b.modules, b.noise}));
+    policy_advantage = standardize(method_.policy_advantage({b.advantages, b.modules, b.noise}), group_);
   }
   std::vector<torch::Tensor> targets(heads), old_values(heads);
   for (int k = 0; k < heads; ++k) {
-    normalizers_[k].update(b.returns[k]);
+    normalizers_[k].update(global_moments(b.returns[k], group_));
     targets[k] = normalizers_[k].normalize(b.returns[k]);
     old_values[k] = normalizers_[k].normalize(b.old_values[k]);
   }
@@ -124,60 +199,78 @@ nlohmann::json PpoLearner::update(const SampleBatch& b, Rng& rng, const CloningT
   // step in proportion to how many critics a method has.
   std::vector<std::vector<torch::Tensor>> per_network = {actor_->parameters()};
   for (const Mlp& c : critics_) per_network.push_back(c->parameters());
+  // A frozen actor gets no gradient at all, so Adam leaves it (and its moments) as they are.
+  std::vector<torch::Tensor> trained;
+  for (std::size_t k = train_actor ? 0 : 1; k < per_network.size(); ++k) {
+    trained.insert(trained.end(), per_network[k].begin(), per_network[k].end());
+  }
+  // Each figure is the mean over the minibatch's rows of every process; `share` is this
+  // process's part of them.
   double policy_loss_sum = 0, value_loss_sum = 0, kl_sum = 0, clipped_sum = 0;
-  int minibatches = 0;
-  for_each_minibatch(n, s_.minibatch, s_.epochs, rng, [&](const torch::Tensor& idx) {
-    const torch::Tensor old_log_probs = b.log_probs.index_select(0, idx);
-    const torch::Tensor log_probs = gaussian_log_prob(actor_->mean(b.observations.index_select(0, idx)),
-                                                      actor_->log_std(), b.raw_actions.index_select(0, idx));
-    const torch::Tensor policy_loss =
-        clipped_surrogate_loss(log_probs, old_log_probs, policy_advantage.values.index_select(0, idx), s_.clip);
-    const torch::Tensor critic_input = b.critic_input.index_select(0, idx);
-    torch::Tensor value_loss = torch::zeros({});
-    for (int k = 0; k < heads; ++k) {
-      const torch::Tensor v = critics_[k]->forward(critic_input).squeeze(-1);
-      const torch::Tensor v_old = old_values[k].index_select(0, idx);
-      const torch::Tensor target = targets[k].index_select(0, idx);
-      const torch::Tensor v_clipped = v_old + (v - v_old).clamp(-s_.value_clip, s_.value_clip);
-      value_loss = value_loss + torch::max((v - target).pow(2), (v_clipped - target).pow(2)).mean();
-    }
-    torch::Tensor loss = s_.value_coef * value_loss;
-    // A frozen actor gets no gradient at all, so Adam leaves it (and its moments) as they are.
-    if (train_actor) loss = loss + policy_loss - s_.entropy_coef * gaussian_entropy(actor_->log_std());
-    if (train_actor && cloning.weight > 0) {
-      const long rows = cloning.demos->observations.size(0);
-      std::vector<long> picked(static_cast<std::size_t>(idx.size(0)));
-      for (long& row : picked) row = static_cast<long>(rng() % static_cast<std::uint64_t>(rows));
-      loss = loss + cloning.weight * cloning_error(actor_, *cloning.demos, torch::tensor(picked, torch::kLong));
-    }
+  for_each_minibatch(plan, s_.epochs, rng, [&](long j, const torch::Tensor& idx) {
     optimizer_->zero_grad();
-    loss.backward();
-    for (const auto& parameters : per_network) torch::nn::utils::clip_grad_norm_(parameters, s_.max_grad_norm);
-    optimizer_->step();
-    {
+    const double share = static_cast<double>(idx.size(0)) / static_cast<double>(plan.rows(j));
+    if (idx.size(0) > 0) {
+      const torch::Tensor old_log_probs = b.log_probs.index_select(0, idx);
+      const torch::Tensor log_probs = gaussian_log_prob(actor_->mean(b.observations.index_select(0, idx)),
+                                                        actor_->log_std(), b.raw_actions.index_select(0, idx));
+      const torch::Tensor policy_loss =
+          clipped_surrogate_loss(log_probs, old_log_probs, policy_advantage.values.index_select(0, idx), s_.clip);
+      const torch::Tensor critic_input = b.critic_input.index_select(0, idx);
+      torch::Tensor value_loss = torch::zeros({});
+      for (int k = 0; k < heads; ++k) {
+        const torch::Tensor v = critics_[k]->forward(critic_input).squeeze(-1);
+        const torch::Tensor v_old = old_values[k].index_select(0, idx);
+        const torch::Tensor target = targets[k].index_select(0, idx);
+        const torch::Tensor v_clipped = v_old + (v - v_old).clamp(-s_.value_clip, s_.value_clip);
+        value_loss = value_loss + torch::max((v - target).pow(2), (v_clipped - target).pow(2)).mean();
+      }
+      torch::Tensor loss = s_.value_coef * value_loss;
+      if (train_actor) loss = loss + policy_loss - s_.entropy_coef * gaussian_entropy(actor_->log_std());
+      if (train_actor && cloning.weight > 0) {
+        const long rows = cloning.demos->observations.size(0);
+        std::vector<long> picked(static_cast<std::size_t>(idx.size(0)));
+        for (long& row : picked) row = static_cast<long>(rng() % static_cast<std::uint64_t>(rows));
+        loss = loss + cloning.weight * cloning_error(actor_, *cloning.demos, torch::tensor(picked, torch::kLong));
+      }
+      if (group_.size() > 1) loss = loss * share;
+      loss.backward();
       torch::NoGradGuard no_grad;
       const torch::Tensor log_ratio = log_probs.detach() - old_log_probs;
-      kl_sum += ((log_ratio.exp() - 1) - log_ratio).mean().item<double>();
-      clipped_sum += ((log_ratio.exp() - 1).abs() > s_.clip).to(torch::kFloat).mean().item<double>();
+      kl_sum += share * ((log_ratio.exp() - 1) - log_ratio).mean().item<double>();
+      clipped_sum += share * ((log_ratio.exp() - 1).abs() > s_.clip).to(torch::kFloat).mean().item<double>();
+      policy_loss_sum += share * policy_loss.item<double>();
+      value_loss_sum += share * value_loss.item<double>();
     }
-    policy_loss_sum += policy_loss.item<double>();
-    value_loss_sum += value_loss.item<double>();
-    ++minibatches;
+    sum_gradients(trained, group_, reduce_buffer_);
+    for (const auto& parameters : per_network) torch::nn::utils::clip_grad_norm_(parameters, s_.max_grad_norm);
+    optimizer_->step();
   });
-  nlohmann::json stats = {{"policy_loss", policy_loss_sum / minibatches},
-                          {"value_loss", value_loss_sum / minibatches},
-                          {"approx_kl", kl_sum / minibatches},
-                          {"clip_fraction", clipped_sum / minibatches},
+  const double minibatches = static_cast<double>(plan.count() * s_.epochs);
+  const std::vector<double> sums = sum_in_rank_order({policy_loss_sum, value_loss_sum, kl_sum, clipped_sum});
+  nlohmann::json stats = {{"policy_loss", sums[0] / minibatches},
+                          {"value_loss", sums[1] / minibatches},
+                          {"approx_kl", sums[2] / minibatches},
+                          {"clip_fraction", sums[3] / minibatches},
                           {"log_std", actor_->log_std().mean().item<double>()}};
   const int global = method_.global_critic();
   if (train_actor && meta_optimizer_ && s_.meta_epochs > 0 && global >= 0) {
-    stats.update(meta_step(b, policy_advantage, standardize(b.advantages[global]).values, old_actor, rng));
+    stats.update(meta_step(b, plan, policy_advantage, standardize(b.advantages[global], group_).values, old_actor, rng));
   }
   return stats;
 }
 
-nlohmann::json PpoLearner::meta_step(const SampleBatch& b, const Standardized& policy_advantage,
-                                     const torch::Tensor& global_advantage, Actor& old_actor, Rng& rng) {
+std::vector<double> PpoLearner::sum_in_rank_order(const std::vector<double>& mine) const {
+  if (group_.size() == 1) return mine;
+  const std::vector<double> all = group_.all_gather(mine);
+  std::vector<double> total(mine.size(), 0.0);
+  for (std::size_t k = 0; k < all.size(); ++k) total[k % mine.size()] += all[k];
+  return total;
+}
+
+nlohmann::json PpoLearner::meta_step(const SampleBatch& b, const MinibatchPlan& plan,
+                                     const Standardized& policy_advantage, const torch::Tensor& global_advantage,
+                                     Actor& old_actor, Rng& rng) {
   // SPEC §8.1. With g_J = -grad L_new(theta_{k+1}) and s_t = <g_J, grad log pi_old(a_t|o_t)>,
   // the coordination parameters descend -mean(w_t A^coord_t): w_t = s_t for the exact
   // estimator, w_t = mean(s) = -<g_new, g_old> (CoPO's factorised c) otherwise. Both actors
@@ -190,26 +283,63 @@ nlohmann::json PpoLearner::meta_step(const SampleBatch& b, const Standardized& p
   const torch::Tensor new_log_probs = new_score.log_probs().clone().requires_grad_();
   const torch::Tensor slope = torch::autograd::grad(
       {clipped_surrogate_terms(new_log_probs, b.log_probs, global_advantage, s_.clip).sum()}, {new_log_probs})[0];
+  const std::vector<torch::Tensor> coordination = method_.coordination_parameters();
   double weight_sum = 0;
-  int minibatches = 0;
-  for_each_minibatch(b.size(), s_.minibatch, s_.meta_epochs, rng, [&](const torch::Tensor& idx) {
-    const ActorScore::Direction g_objective =
-        new_score.weighted_sum(idx, slope.index_select(0, idx) / -static_cast<double>(idx.size(0)));
+  for_each_minibatch(plan, s_.meta_epochs, rng, [&](long j, const torch::Tensor& idx) {
+    // Under data parallelism g_J, the factorised weight and the loss are over the minibatch's
+    // rows of every process: each process sums its part.
+    const double rows = static_cast<double>(plan.rows(j)), share = static_cast<double>(idx.size(0)) / rows;
+    ActorScore::Direction g_objective = new_score.weighted_sum(idx, slope.index_select(0, idx) / -rows);
+    std::vector<torch::Tensor> parts = g_objective.weights;
+    parts.insert(parts.end(), g_objective.biases.begin(), g_objective.biases.end());
+    parts.push_back(g_objective.log_std);
+    sum_over_processes(parts, group_, reduce_buffer_);
     torch::Tensor weights = old_score.inner_products(idx, g_objective);
-    if (!exact_meta_gradient_) weights = weights.mean().expand_as(weights);
-    std::vector<torch::Tensor> advantages;
-    for (const torch::Tensor& a : b.advantages) advantages.push_back(a.index_select(0, idx));
-    const torch::Tensor modules = b.modules.index_select(0, idx), noise = b.noise.index_select(0, idx);
-    const torch::Tensor coordinated =
-        (method_.policy_advantage({advantages, modules, noise}) - policy_advantage.mean) / policy_advantage.std;
-    const torch::Tensor loss = -(weights * coordinated).mean();
+    if (!exact_meta_gradient_) {
+      torch::Tensor mean = group_.size() == 1 ? weights.mean() : (weights.sum() / rows).reshape({1});
+      sum_over_processes({mean}, group_, reduce_buffer_);
+      weights = mean.reshape({}).expand_as(weights);
+    }
     meta_optimizer_->zero_grad();
-    loss.backward();
+    if (idx.size(0) > 0) {
+      std::vector<torch::Tensor> advantages;
+      for (const torch::Tensor& a : b.advantages) advantages.push_back(a.index_select(0, idx));
+      const torch::Tensor modules = b.modules.index_select(0, idx), noise = b.noise.index_select(0, idx);
+      const torch::Tensor coordinated =
+          (method_.policy_advantage({advantages, modules, noise}) - policy_advantage.mean) / policy_advantage.std;
+      torch::Tensor loss = -(weights * coordinated).mean();
+      if (group_.size() > 1) loss = loss * share;
+      loss.backward();
+      weight_sum += share * weights.mean().item<double>();
+    }
+    sum_gradients(coordination, group_, reduce_buffer_);
     meta_optimizer_->step();
-    weight_sum += weights.mean().item<double>();
-    ++minibatches;
   });
-  return {{"meta_weight", minibatches > 0 ? weight_sum / minibatches : 0.0}};
+  const double minibatches = static_cast<double>(plan.count() * s_.meta_epochs);
+  return {{"meta_weight", minibatches > 0 ? sum_in_rank_order({weight_sum})[0] / minibatches : 0.0}};
+}
+
+double PpoLearner::parameter_checksum() const {
+  double sum = 0;
+  // Weighted by position, so that two parameters swapping values still shows.
+  for (const torch::Tensor& p : network_parameters()) {
+    const torch::Tensor flat = p.detach().to(torch::kDouble).flatten();
+    sum += (flat * torch::arange(1, flat.numel() + 1, torch::kDouble)).sum().item<double>();
+  }
+  for (const ValueNormalizer& n : normalizers_) sum += n.mean() + n.variance();
+  for (const torch::Tensor& c : method_.coordination_parameters()) sum += c.detach().to(torch::kDouble).sum().item<double>();
+  return sum;
+}
+
+void PpoLearner::broadcast_parameters() {
+  if (group_.size() == 1) return;
+  torch::NoGradGuard no_grad;
+  for (torch::Tensor p : network_parameters()) {
+    reduce_buffer_.resize(static_cast<std::size_t>(p.numel()));
+    torch::from_blob(reduce_buffer_.data(), p.sizes()).copy_(p);
+    group_.broadcast(reduce_buffer_);
+    p.copy_(torch::from_blob(reduce_buffer_.data(), p.sizes()));
+  }
 }
 
 void PpoLearner::apply_log_std_schedule(std::int64_t agent_steps) {

@@ -25,7 +25,23 @@ namespace {
 
 constexpr int kAct = Env::kActionSize;
 
+/// Process r's generator: the run's for the root (so one process trains as it always did),
+/// a stream of its own for every other.
+Rng process_rng(std::uint64_t seed, int rank) {
+  return Rng(mix_seed(seed ^ 0x7ea1ULL ^ (static_cast<std::uint64_t>(rank) * 0x9e3779b97f4a7c15ULL)));
+}
+
 }  // namespace
+
+void check_divisible(const LearnSettings& s, int processes) {
+  const auto refuse = [&](const char* name, int value) {
+    throw Error(std::string(name) + " = " + std::to_string(value) + " does not divide among " +
+                std::to_string(processes) + " processes: give a multiple of " + std::to_string(processes) +
+                " or another process count");
+  };
+  if (s.worlds % processes != 0) refuse("learn.worlds", s.worlds);
+  if (s.minibatch % processes != 0) refuse("learn.minibatch", s.minibatch);
+}
 
 void retain_freed_memory() {
 #ifdef __GLIBC__
@@ -76,24 +92,27 @@ struct Trainer::Buffers {
   }
 };
 
-Trainer::Trainer(const RunSettings& settings, std::uint64_t seed, std::string dir)
+Trainer::Trainer(const RunSettings& settings, std::uint64_t seed, std::string dir, const Collective& group)
     : settings_(settings),
       seed_(seed),
       dir_(std::move(dir)),
+      group_(group),
       action_map_(parse_base_controller(settings.learn.base), settings.env),
-      rng_(mix_seed(seed ^ 0x7ea1ULL)) {
+      rng_(process_rng(seed, group.rank())) {
   validate(settings_.env);
   validate(settings_.learn);
+  check_divisible(settings_.learn, group_.size());
   configure_threads(settings_.learn.torch_threads);
   retain_freed_memory();
   torch::manual_seed(seed);
   task_ = std::make_shared<const Task>(make_task(settings_.env.task, settings_.env.world.radius));
   method_ = make_method(settings_.learn, task_->size());
   const LearnSettings& l = settings_.learn;
-  env_ = std::make_unique<BatchEnv>(task_, settings_.env, l.worlds, l.env_threads, seed);
+  const int worlds = l.worlds / group_.size();
+  env_ = std::make_unique<BatchEnv>(task_, settings_.env, worlds, l.env_threads, seed, group_.rank() * worlds);
   env_->set_auto_reset(false);
   const int obs = env_->observation_size();
-  learner_ = std::make_unique<PpoLearner>(l, *method_, obs, method_->critic_input_size(obs));
+  learner_ = std::make_unique<PpoLearner>(l, *method_, obs, method_->critic_input_size(obs), group_);
   buffers_ = std::make_unique<Buffers>(settings_.env.episode.t_max, env_->agents(), obs,
                                        method_->critic_input_size(obs));
 }
@@ -101,28 +120,36 @@ Trainer::Trainer(const RunSettings& settings, std::uint64_t seed, std::string di
 Trainer::~Trainer() = default;
 
 bool Trainer::run(const std::atomic<bool>& stop, bool show_progress) {
-  ensure_writable_dir(dir_);
-  write_json_atomic(dir_ + "/settings.json", {{"command", "train"},
-                                              {"seed", seed_},
-                                              {"task", task_->name},
-                                              {"modules", task_->size()},
-                                              {"observation_size", env_->observation_size()},
-                                              {"settings", run_settings_to_json(settings_)},
-                                              {"versions", versions_json()},
-                                              {"created", utc_timestamp()}});
+  // A warm start clones with each process's own generator; the root's networks are the run's.
+  learner_->broadcast_parameters();
+  if (group_.is_root()) {
+    ensure_writable_dir(dir_);
+    write_json_atomic(dir_ + "/settings.json", {{"command", "train"},
+                                                {"seed", seed_},
+                                                {"task", task_->name},
+                                                {"modules", task_->size()},
+                                                {"observation_size", env_->observation_size()},
+                                                {"processes", group_.size()},
+                                                {"settings", run_settings_to_json(settings_)},
+                                                {"versions", versions_json()},
+                                                {"created", utc_timestamp()}});
+  }
   const std::int64_t budget = settings_.learn.steps;
+  const int agents = env_->agents() * group_.size();
   // Training spends whole iterations, so a budget below one is rounded up to one.
-  const std::int64_t iteration_capacity = static_cast<std::int64_t>(settings_.env.episode.t_max) * env_->agents();
+  const std::int64_t iteration_capacity = static_cast<std::int64_t>(settings_.env.episode.t_max) * agents;
   if (show_progress && agent_steps_ < budget && budget - agent_steps_ < iteration_capacity) {
     std::fprintf(stderr,
                  "train: %lld agent-steps remain of the budget, less than one iteration (up to %lld: t_max %d x %d "
                  "agents); one whole iteration runs\n",
                  static_cast<long long>(budget - agent_steps_), static_cast<long long>(iteration_capacity),
-                 settings_.env.episode.t_max, env_->agents());
+                 settings_.env.episode.t_max, agents);
   }
   Progress progress("train", budget, "agent-steps");
-  while (agent_steps_ < budget && !stop.load()) {
-    const nlohmann::json row = iterate();
+  while (agent_steps_ < budget) {
+    const std::optional<nlohmann::json> done = iterate_unless(stop);
+    if (!done) break;
+    const nlohmann::json& row = *done;
     if (show_progress) {
       char extra[256];
       std::snprintf(extra, sizeof extra, "it %d · return %.2f · MC %.1f · CR %.1f%s", iteration_,
@@ -164,11 +191,27 @@ CloningStats Trainer::warm_start(Demonstrations demos) {
 }
 
 nlohmann::json Trainer::iterate() {
+  static const std::atomic<bool> never{false};
+  return *iterate_unless(never);
+}
+
+std::optional<nlohmann::json> Trainer::iterate_unless(const std::atomic<bool>& stop) {
   const auto start = std::chrono::steady_clock::now();
+  const Traffic traffic_before = group_.traffic();
   Buffers& buf = *buffers_;
-  nlohmann::json row;
-  const int used = collect(buf, row);
+  const Rng at_start = rng_;
+  const int used = collect(buf, stop);
   const int a = buf.agents;
+  std::vector<long> keep;
+  for (long k = 0; k < static_cast<long>(std::max(used, 0)) * a; ++k) {
+    if (buf.valid[k] > 0) keep.push_back(k);
+  }
+  std::optional<nlohmann::json> summary = summarise_rollout(buf, used, keep.size());
+  if (!summary) {
+    rng_ = at_start;
+    return std::nullopt;
+  }
+  nlohmann::json& row = *summary;
   const auto critics = method_->critics();
   const int heads = static_cast<int>(critics.size());
 
@@ -177,10 +220,6 @@ nlohmann::json Trainer::iterate() {
       torch::from_blob(buf.critic_inputs.data(), {static_cast<long>(used + 1) * a, buf.critic_in}).clone();
   std::vector<float> values(static_cast<std::size_t>(used + 1) * a), advantages(static_cast<std::size_t>(used) * a),
       returns(static_cast<std::size_t>(used) * a);
-  std::vector<long> keep;
-  for (long k = 0; k < static_cast<long>(used) * a; ++k) {
-    if (buf.valid[k] > 0) keep.push_back(k);
-  }
   const torch::Tensor index = torch::tensor(keep, torch::kLong);
   SampleBatch batch;
   const torch::Tensor all_values = learner_->values(critic_in);
@@ -215,23 +254,28 @@ nlohmann::json Trainer::iterate() {
   row["bc_weight"] = bc_weight;
   row.update(method_->stats());
   ++iteration_;
-  agent_steps_ += static_cast<std::int64_t>(keep.size());
+  agent_steps_ += row["samples"].get<std::int64_t>();
   learner_->apply_log_std_schedule(agent_steps_);
   row["log_std"] = learner_->actor()->log_std().mean().item<double>();
   elapsed_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   row["iteration"] = iteration_;
   row["agent_steps"] = agent_steps_;
-  row["samples"] = keep.size();
   row["wall_seconds"] = elapsed_;
+  if (group_.size() > 1) {
+    const Traffic traffic = group_.traffic();
+    row["comm_seconds"] = traffic.seconds - traffic_before.seconds;
+    row["comm_bytes"] = traffic.bytes - traffic_before.bytes;
+  }
   history_.push_back(row);
-  write_metrics();
+  if (group_.is_root()) write_metrics();
   return row;
 }
 
-int Trainer::collect(Buffers& buf, nlohmann::json& row) {
+int Trainer::collect(Buffers& buf, const std::atomic<bool>& stop) {
   begin_rollout(buf);
   int t = 0;
   for (; t < buf.steps && any_world_running(); ++t) {
+    if (stop.load()) return -1;
     store_state(buf, t);
     sample_actions(buf, t);
     step_worlds(buf, t);
@@ -247,7 +291,6 @@ int Trainer::collect(Buffers& buf, nlohmann::json& row) {
                       std::span(buf.clipped).subspan(first * kAct, static_cast<std::size_t>(buf.agents) * kAct));
   }
   write_critic_inputs(buf, t);
-  summarise_rollout(buf, t, row);
   return t;
 }
 
@@ -353,28 +396,39 @@ void Trainer::write_critic_inputs(Buffers& buf, int last) const {
   }
 }
 
-void Trainer::summarise_rollout(const Buffers& buf, int steps, nlohmann::json& row) const {
-  double mean_return = 0;
-  for (const float v : buf.returns) mean_return += v;
-  row["steps"] = steps;
-  row["mean_return"] = mean_return / buf.agents;
-  std::vector<double> mc, at, cr;
+std::optional<nlohmann::json> Trainer::summarise_rollout(const Buffers& buf, int steps, std::size_t samples) const {
+  // This process's part: stopped, steps, samples, agents, return, episodes, MC, AT, CR sums.
+  std::vector<double> mine = {steps < 0 ? 1.0 : 0.0, static_cast<double>(steps), static_cast<double>(samples),
+                              static_cast<double>(buf.agents), 0, static_cast<double>(buf.finals.size()), 0, 0, 0};
+  for (const float v : buf.returns) mine[4] += v;
   for (const EpisodeMetrics& m : buf.finals) {
-    mc.push_back(m.congruence);
-    at.push_back(m.average_time);
-    cr.push_back(m.conflict_rate);
+    mine[6] += m.congruence;
+    mine[7] += m.average_time;
+    mine[8] += m.conflict_rate;
   }
-  row["MC"] = mean_sem(mc).mean;
-  row["AT"] = mean_sem(at).mean;
-  row["CR"] = mean_sem(cr).mean;
-  row["episodes"] = buf.finals.size();
+  const std::vector<double> all = group_.all_gather(mine);
+  std::vector<double> total(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(mine.size()));
+  for (std::size_t k = mine.size(); k < all.size(); ++k) {
+    double& figure = total[k % mine.size()];
+    figure = k % mine.size() == 1 ? std::max(figure, all[k]) : figure + all[k];
+  }
+  if (total[0] > 0) return std::nullopt;
+  const double episodes = total[5];
+  const auto per_episode = [&](double sum) { return episodes > 0 ? sum / episodes : 0.0; };
+  return nlohmann::json{{"steps", static_cast<int>(total[1])},
+                        {"samples", static_cast<std::int64_t>(total[2])},
+                        {"mean_return", total[4] / total[3]},
+                        {"MC", per_episode(total[6])},
+                        {"AT", per_episode(total[7])},
+                        {"CR", per_episode(total[8])},
+                        {"episodes", static_cast<std::int64_t>(episodes)}};
 }
 
 void Trainer::write_metrics() const {
   static const char* columns[] = {"iteration", "agent_steps", "wall_seconds", "samples", "steps", "mean_return",
                                   "MC", "AT", "CR", "policy_loss", "value_loss", "approx_kl", "clip_fraction",
                                   "log_std", "meta_weight", "alpha_mean", "alpha_min", "alpha_max", "alpha_abs_mean", "lcf_mean",
-                                  "lcf_std", "bc_weight"};
+                                  "lcf_std", "bc_weight", "comm_seconds", "comm_bytes"};
   std::ostringstream csv;
   for (std::size_t c = 0; c < std::size(columns); ++c) csv << (c ? "," : "") << columns[c];
   csv << '\n';
@@ -391,22 +445,41 @@ void Trainer::write_metrics() const {
 void Trainer::save_checkpoint() const {
   std::ostringstream rng;
   rng << rng_;
+  const std::vector<std::string> generators = group_.gather(rng.str());
+  // The processes step alike only while their networks are equal; a checkpoint would
+  // otherwise keep the root's alone, silently.
+  const double checksum = learner_->parameter_checksum();
+  for (const double other : group_.all_gather(std::span(&checksum, 1))) {
+    if (other != checksum) {
+      throw Error("the processes' networks differ at iteration " + std::to_string(iteration_) +
+                  " (the reductions were not bit-identical); the checkpoint is left as it was");
+    }
+  }
+  if (!group_.is_root()) return;
   const CheckpointInfo info{seed_,       iteration_, agent_steps_, elapsed_, env_->observation_size(), task_->size(),
-                            run_settings_to_json(settings_), rng.str(), history_};
+                            run_settings_to_json(settings_), generators[0], history_,
+                            std::vector<std::string>(generators.begin() + 1, generators.end())};
   write_checkpoint(dir_ + "/checkpoint.pt", info, *learner_);
 }
 
-std::unique_ptr<Trainer> Trainer::resume(const std::string& dir) {
+std::unique_ptr<Trainer> Trainer::resume(const std::string& dir, const Collective& group) {
   const std::string path = dir + "/checkpoint.pt";
   torch::serialize::InputArchive archive;
   const CheckpointInfo info = read_checkpoint(path, archive);
-  auto trainer = std::make_unique<Trainer>(run_settings_from_json(info.settings), info.seed, dir);
+  const int processes = 1 + static_cast<int>(info.other_rng_states.size());
+  if (processes != group.size()) {
+    throw Error("'" + path + "' was trained on " + std::to_string(processes) + " process" +
+                (processes == 1 ? "" : "es") + " and resumes on as many (this job has " + std::to_string(group.size()) +
+                "): " + (processes == 1 ? "run ffr train --resume without mpirun" :
+                         "mpirun -np " + std::to_string(processes) + " ffr train --resume " + dir));
+  }
+  auto trainer = std::make_unique<Trainer>(run_settings_from_json(info.settings), info.seed, dir, group);
   load_learner(path, archive, trainer->learner());
   trainer->iteration_ = info.iteration;
   trainer->agent_steps_ = info.agent_steps;
   trainer->elapsed_ = info.elapsed;
   trainer->history_ = info.history;
-  std::istringstream rng(info.rng_state);
+  std::istringstream rng(group.rank() == 0 ? info.rng_state : info.other_rng_states[group.rank() - 1]);
   rng >> trainer->rng_;
   if (!rng) throw Error("'" + path + "' is an ffr checkpoint with malformed metadata: its generator state");
   return trainer;

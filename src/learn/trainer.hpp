@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -10,6 +11,7 @@
 #include "env/task.hpp"
 #include "learn/behaviour_cloning.hpp"
 #include "learn/checkpoint.hpp"
+#include "learn/collective.hpp"
 #include "learn/learn_settings.hpp"
 #include "learn/method.hpp"
 #include "learn/ppo.hpp"
@@ -20,16 +22,27 @@ namespace ffr {
 /// (seeded by run seed, world, iteration), collects it to the end with one batched forward
 /// pass per step, computes GAE per critic, and updates. Because an iteration starts from
 /// nothing but the seed, a checkpoint at an iteration boundary resumes exactly.
+///
+/// With a `group` of several processes the run is data-parallel (docs/scaling.md): each
+/// process steps its share of the learn.worlds worlds (the same episodes as one process
+/// would), and the update combines what it computes over the batch, so every process holds
+/// the same networks. The root alone writes the run folder. Every member function below is
+/// then collective unless it says otherwise.
 class Trainer {
  public:
-  /// A new run writing into `dir`.
-  Trainer(const RunSettings& settings, std::uint64_t seed, std::string dir);
+  /// A new run writing into `dir`. Throws Error when learn.worlds or learn.minibatch does
+  /// not divide among the group's processes.
+  Trainer(const RunSettings& settings, std::uint64_t seed, std::string dir,
+          const Collective& group = single_process());
   ~Trainer();
-  /// Continues the run whose checkpoint is in `dir`.
-  static std::unique_ptr<Trainer> resume(const std::string& dir);
+  /// Continues the run whose checkpoint is in `dir`; throws Error when it was trained on
+  /// another number of processes than the group's.
+  static std::unique_ptr<Trainer> resume(const std::string& dir, const Collective& group = single_process());
 
   /// Trains until the step budget is spent or `stop` turns true; checkpoints every
-  /// learn.checkpoint_every iterations, at the end and on stop. Returns true if finished.
+  /// learn.checkpoint_every iterations, at the end and on stop. A stop during an
+  /// iteration's rollout drops that iteration (on every process, once any has seen it), so
+  /// the checkpoint is that of the last iteration done. Returns true if finished.
   bool run(const std::atomic<bool>& stop, bool show_progress);
 
   /// Behaviour cloning of the actor before the first iteration (learn.warm_start); keeps
@@ -45,6 +58,9 @@ class Trainer {
 
   /// One iteration: collect, GAE, update. Returns its metrics row.
   nlohmann::json iterate();
+  /// The same, unless `stop` turns true during the rollout on some process: then nothing
+  /// of the iteration is kept, the generator included, and the result is empty.
+  std::optional<nlohmann::json> iterate_unless(const std::atomic<bool>& stop);
   /// Writes `dir`/checkpoint.pt atomically.
   void save_checkpoint() const;
 
@@ -58,8 +74,9 @@ class Trainer {
  private:
   struct Buffers;
   // One rollout of every world to its end (collect), in the order it happens.
-  // Returns the rollout length: the steps stored, until every world ended its episode.
-  int collect(Buffers& buf, nlohmann::json& row);
+  // Returns the rollout length: the steps stored, until every world ended its episode;
+  // -1 when `stop` turned true first.
+  int collect(Buffers& buf, const std::atomic<bool>& stop);
   void begin_rollout(Buffers& buf);
   bool any_world_running() const;
   void store_state(Buffers& buf, int t) const;
@@ -67,12 +84,14 @@ class Trainer {
   void sample_actions(Buffers& buf, int t);
   void step_worlds(Buffers& buf, int t);
   void write_critic_inputs(Buffers& buf, int last) const;
-  void summarise_rollout(const Buffers& buf, int steps, nlohmann::json& row) const;
+  /// The rollout's figures over every process; nullopt when some process was stopped.
+  std::optional<nlohmann::json> summarise_rollout(const Buffers& buf, int steps, std::size_t samples) const;
   void write_metrics() const;
 
   RunSettings settings_;
   std::uint64_t seed_;
   std::string dir_;
+  const Collective& group_;
   std::shared_ptr<const Task> task_;
   std::unique_ptr<Method> method_;
   std::unique_ptr<BatchEnv> env_;
@@ -86,6 +105,10 @@ class Trainer {
   std::vector<nlohmann::json> history_;
   Demonstrations demos_;
 };
+
+/// Throws Error naming the numbers when learn.worlds or learn.minibatch does not divide
+/// among `processes` (a data-parallel run gives each the same share of both).
+void check_divisible(const LearnSettings& settings, int processes);
 
 /// Gives OpenBLAS `blas_threads` threads (found at run time, so nothing links against it;
 /// training keeps it at one) and libtorch `torch_threads` intra-op threads.
