@@ -201,6 +201,7 @@ std::optional<nlohmann::json> Trainer::iterate_unless(const std::atomic<bool>& s
   Buffers& buf = *buffers_;
   const Rng at_start = rng_;
   const int used = collect(buf, stop);
+  const auto collected = std::chrono::steady_clock::now();
   const int a = buf.agents;
   std::vector<long> keep;
   for (long k = 0; k < static_cast<long>(std::max(used, 0)) * a; ++k) {
@@ -250,7 +251,10 @@ std::optional<nlohmann::json> Trainer::iterate_unless(const std::atomic<bool>& s
   const double bc_weight =
       demos_.observations.defined() ? cloning_weight(l.warm_start_bc_coef, l.warm_start_bc_steps, agent_steps_) : 0.0;
   const bool train_actor = iteration_ >= l.critic_warmup;
+  const auto update_start = std::chrono::steady_clock::now();
   row.update(learner_->update(batch, rng_, {&demos_, bc_weight}, train_actor));
+  row["rollout_seconds"] = std::chrono::duration<double>(collected - start).count();
+  row["update_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - update_start).count();
   row["bc_weight"] = bc_weight;
   row.update(method_->stats());
   ++iteration_;
@@ -428,7 +432,7 @@ void Trainer::write_metrics() const {
   static const char* columns[] = {"iteration", "agent_steps", "wall_seconds", "samples", "steps", "mean_return",
                                   "MC", "AT", "CR", "policy_loss", "value_loss", "approx_kl", "clip_fraction",
                                   "log_std", "meta_weight", "alpha_mean", "alpha_min", "alpha_max", "alpha_abs_mean", "lcf_mean",
-                                  "lcf_std", "bc_weight", "comm_seconds", "comm_bytes"};
+                                  "lcf_std", "bc_weight", "rollout_seconds", "update_seconds", "comm_seconds", "comm_bytes"};
   std::ostringstream csv;
   for (std::size_t c = 0; c < std::size(columns); ++c) csv << (c ? "," : "") << columns[c];
   csv << '\n';
