@@ -16,6 +16,7 @@
 #include <string>
 #include <thread>
 
+#include "metrics_csv.hpp"
 #include "shell.hpp"
 
 namespace {
@@ -24,6 +25,7 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
 using ffr::test::Outcome;
+using ffr::test::seeded_metrics;
 using ffr::test::shell;
 
 std::string read_text(const fs::path& file) {
@@ -173,26 +175,6 @@ std::string tiny_train(const fs::path& out, int steps = 3000, const std::string&
          std::to_string(steps) + " " + extra + " --out " + out.string();
 }
 
-/// metrics.csv without its wall-clock columns, which no two runs share.
-std::string learning_columns(const fs::path& run) {
-  std::istringstream in(read_text(run / "metrics.csv"));
-  std::string line, kept;
-  std::vector<bool> keep;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::stringstream row(line);
-    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
-    if (keep.empty()) {
-      for (const std::string& name : cells) keep.push_back(name != "wall_seconds" && name.rfind("comm_", 0) != 0);
-    }
-    for (std::size_t c = 0; c < cells.size() && c < keep.size(); ++c) {
-      if (keep[c]) kept += cells[c] + ",";
-    }
-    kept += "\n";
-  }
-  return kept;
-}
-
 /// The pid of the launcher whose command line mentions `marker`, or -1.
 pid_t launcher_pid(const std::string& marker) {
   for (const fs::directory_entry& entry : fs::directory_iterator("/proc")) {
@@ -240,7 +222,7 @@ TEST(MpiTrain, TwoRanksRepeatBitForBitAndOneRankIsThePlainRun) {
     ASSERT_EQ(two.status, 0) << two.output;
     EXPECT_THAT(two.output, HasSubstr("data-parallel over 2 processes: 2 worlds each")) << two.output;
   }
-  EXPECT_EQ(learning_columns(dir / "a"), learning_columns(dir / "b"));
+  EXPECT_EQ(seeded_metrics(dir / "a"), seeded_metrics(dir / "b"));
   const nlohmann::json settings = nlohmann::json::parse(read_text(dir / "a" / "settings.json"));
   EXPECT_EQ(settings.at("processes"), 2);
   EXPECT_EQ(settings.at("settings").at("learn").at("worlds"), 4) << "learn.worlds is the total";
@@ -251,8 +233,8 @@ TEST(MpiTrain, TwoRanksRepeatBitForBitAndOneRankIsThePlainRun) {
   ASSERT_EQ(one.status, 0) << one.output;
   const Outcome plain = shell(tiny_train(dir / "plain"));
   ASSERT_EQ(plain.status, 0) << plain.output;
-  EXPECT_EQ(learning_columns(dir / "one"), learning_columns(dir / "plain"));
-  EXPECT_NE(learning_columns(dir / "a"), learning_columns(dir / "plain")) << "the second rank draws its own actions";
+  EXPECT_EQ(seeded_metrics(dir / "one"), seeded_metrics(dir / "plain"));
+  EXPECT_NE(seeded_metrics(dir / "a"), seeded_metrics(dir / "plain")) << "the second rank draws its own actions";
   fs::remove_all(dir);
 }
 
@@ -286,7 +268,7 @@ TEST(MpiTrain, InterruptingTheLauncherSavesOnceAndTheResumeRejoinsTheUninterrupt
   EXPECT_THAT(wrong.output, HasSubstr("was trained on 2 processes and resumes on as many (this job has 1)"));
   const Outcome resumed = shell(mpirun(2) + std::string(FFR_BINARY) + " train --resume " + run);
   ASSERT_EQ(resumed.status, 0) << resumed.output;
-  EXPECT_EQ(learning_columns(run), learning_columns(dir / "straight"));
+  EXPECT_EQ(seeded_metrics(run), seeded_metrics(dir / "straight"));
   fs::remove_all(dir);
 }
 
@@ -304,7 +286,7 @@ TEST(MpiTrain, ARankKilledMidTrainingStopsTheJobAndTheCheckpointStillResumes) {
 
   const Outcome resumed = shell(mpirun(2) + std::string(FFR_BINARY) + " train --resume " + run);
   ASSERT_EQ(resumed.status, 0) << resumed.output;
-  EXPECT_EQ(learning_columns(run), learning_columns(dir / "straight"));
+  EXPECT_EQ(seeded_metrics(run), seeded_metrics(dir / "straight"));
   fs::remove_all(dir);
 }
 

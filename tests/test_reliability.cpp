@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "core/output_folder.hpp"
+#include "metrics_csv.hpp"
 #include "scratch.hpp"
 #include "shell.hpp"
 
@@ -27,6 +28,7 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using ::testing::Not;
 using ffr::test::Outcome;
+using ffr::test::seeded_metrics;
 using Reliability = ffr::test::ScratchFolder;
 
 Outcome ffr_run(const std::string& args) { return ffr::test::shell(std::string(FFR_BINARY) + " " + args); }
@@ -147,24 +149,6 @@ TEST_F(Reliability, ABudgetBelowOneIterationSaysSoAndStaysWithin100Percent) {
     if (open == std::string::npos) continue;
     EXPECT_LE(std::stoi(line.substr(open + 14)), 100) << line;
   }
-}
-
-/// metrics.csv without its wall-clock column: what a seed decides.
-std::string seeded_metrics(const fs::path& run) {
-  std::istringstream csv(contents(run / "metrics.csv"));
-  std::string header, line, kept;
-  std::getline(csv, header);
-  std::vector<std::string> names;
-  for (std::istringstream h(header); std::getline(h, line, ',');) names.push_back(line);
-  while (std::getline(csv, line)) {
-    std::istringstream fields(line);
-    std::string field;
-    for (std::size_t k = 0; std::getline(fields, field, ','); ++k) {
-      if (k < names.size() && names[k] != "wall_seconds") kept += field + ",";
-    }
-    kept += "\n";
-  }
-  return kept;
 }
 
 TEST_F(Reliability, TrainingIsTheSameOnOneAndTwoEnvironmentThreads) {

@@ -267,7 +267,11 @@ std::optional<nlohmann::json> Trainer::iterate_unless(const std::atomic<bool>& s
   row["wall_seconds"] = elapsed_;
   if (group_.size() > 1) {
     const Traffic traffic = group_.traffic();
-    row["comm_seconds"] = traffic.seconds - traffic_before.seconds;
+    const double mine = traffic.seconds - traffic_before.seconds;
+    const std::vector<double> every = group_.all_gather(std::span(&mine, 1));
+    row["comm_seconds"] = mine;
+    row["comm_max_seconds"] = *std::max_element(every.begin(), every.end());
+    row["comm_min_seconds"] = *std::min_element(every.begin(), every.end());
     row["comm_bytes"] = traffic.bytes - traffic_before.bytes;
   }
   history_.push_back(row);
@@ -432,7 +436,7 @@ void Trainer::write_metrics() const {
   static const char* columns[] = {"iteration", "agent_steps", "wall_seconds", "samples", "steps", "mean_return",
                                   "MC", "AT", "CR", "policy_loss", "value_loss", "approx_kl", "clip_fraction",
                                   "log_std", "meta_weight", "alpha_mean", "alpha_min", "alpha_max", "alpha_abs_mean", "lcf_mean",
-                                  "lcf_std", "bc_weight", "rollout_seconds", "update_seconds", "comm_seconds", "comm_bytes"};
+                                  "lcf_std", "bc_weight", "rollout_seconds", "update_seconds", "comm_seconds", "comm_min_seconds", "comm_max_seconds", "comm_bytes"};
   std::ostringstream csv;
   for (std::size_t c = 0; c < std::size(columns); ++c) csv << (c ? "," : "") << columns[c];
   csv << '\n';
