@@ -16,10 +16,11 @@ namespace {
 
 using namespace ffr;
 
-/// Settings for steady-state stepping: no resets, no link changes, so every step has the
-/// start's N - 1 latches present.
+/// Settings for steady-state stepping: no resets, no link changes and no latch breaks, so
+/// every step has the start's N - 1 latches present, as the raw loop's joints are.
 EnvSettings steady_settings() {
   EnvSettings s;
+  s.faults.latch_break_force = 0.0;  // the default (bounce) breaks latches under random motor forces
   s.episode.t_max = 1 << 30;
   s.episode.termination = "fixed";
   s.episode.fixed_steps = 1 << 30;
