@@ -456,7 +456,7 @@ void Trainer::save_checkpoint() const {
   const std::vector<std::string> generators = group_.gather(rng.str());
   // The processes step alike only while their networks are equal; a checkpoint would
   // otherwise keep the root's alone, silently.
-  const double checksum = learner_->parameter_checksum();
+  const double checksum = group_.size() > 1 ? learner_->parameter_checksum() : 0.0;
   for (const double other : group_.all_gather(std::span(&checksum, 1))) {
     if (other != checksum) {
       throw Error("the processes' networks differ at iteration " + std::to_string(iteration_) +
