@@ -9,6 +9,7 @@
 #include "learn/networks.hpp"
 #include "learn/ppo.hpp"
 #include "learn/value_norm.hpp"
+#include "learn/vector_tanh.hpp"
 
 namespace {
 
@@ -62,13 +63,54 @@ TEST(Surrogate, ClipsRatiosOnTheRightSide) {
   EXPECT_NEAR(clipped_surrogate_loss(lp, old_lp, adv, 0.2).item<double>(), -(1.2 - 0.8 + 2.2) / 3, 1e-5);
 }
 
+TEST(VectorTanh, MatchesTheExactValueAtEveryLengthAndInPlace) {
+  // Lengths around every vector width (4, 8, 16) exercise the vector loop and its tail.
+  for (const std::size_t n : {0UL, 1UL, 3UL, 4UL, 5UL, 8UL, 15UL, 16UL, 17UL, 33UL, 1000UL}) {
+    std::vector<float> x(n), y(n, 7.0f);
+    for (std::size_t k = 0; k < n; ++k) x[k] = 12.0f * std::sin(0.7f * static_cast<float>(k)) - 0.5f;
+    vector_tanh(x, y);
+    for (std::size_t k = 0; k < n; ++k) {
+      ASSERT_NEAR(y[k], std::tanh(static_cast<double>(x[k])), 1e-7) << "x = " << x[k] << ", n = " << n;
+    }
+    vector_tanh(x, x);
+    EXPECT_EQ(x, y) << "in place, n = " << n;
+  }
+  std::vector<float> edges = {0.0f, -0.0f, 1e-30f, 40.0f, -40.0f, INFINITY, -INFINITY, NAN};
+  vector_tanh(edges, edges);
+  EXPECT_EQ(edges[0], 0.0f);
+  EXPECT_FLOAT_EQ(edges[2], 1e-30f);
+  EXPECT_EQ(edges[3], 1.0f);
+  EXPECT_EQ(edges[4], -1.0f);
+  EXPECT_EQ(edges[5], 1.0f);
+  EXPECT_EQ(edges[6], -1.0f);
+  EXPECT_TRUE(std::isnan(edges[7]));
+}
+
+TEST(TanhActivation, ValuesAndGradientsAreLibtorchsTanh) {
+  torch::manual_seed(3);
+  const torch::Tensor x = (torch::randn({37, 5}) * 3).requires_grad_();
+  const torch::Tensor weights = torch::randn({37, 5});
+  (tanh_activation(x) * weights).sum().backward();
+  const torch::Tensor ours = x.grad().clone();
+  x.mutable_grad().reset();
+  (torch::tanh(x) * weights).sum().backward();
+  EXPECT_TRUE(torch::allclose(tanh_activation(x), torch::tanh(x), 0, 1e-6));
+  EXPECT_TRUE(torch::allclose(ours, x.grad(), 0, 1e-6));
+  // A view that is not contiguous, and a type vector_tanh does not take.
+  const torch::Tensor strided = torch::randn({6, 8}).t();
+  EXPECT_TRUE(torch::allclose(tanh_activation(strided), torch::tanh(strided), 0, 1e-6));
+  const torch::Tensor wide = torch::randn({9}, torch::kDouble);
+  EXPECT_TRUE(torch::equal(tanh_activation(wide), torch::tanh(wide)));
+}
+
 TEST(Critics, EvaluatedTogetherEachGivesItsOwnDenormalisedValue) {
-  // values() evaluates every critic on one input; each row must be that critic's own
-  // denormalised output, for one, two and three hidden layers.
+  // values() evaluates every critic on one input, a minibatch at a time; each row must be
+  // that critic's own denormalised output, for one, two and three hidden layers.
   for (int layers : {1, 2, 3}) {
     LearnSettings s;
     s.hidden = 8;
     s.layers = layers;
+    s.minibatch = 4;  // 10 rows: chunks of 4, 4 and 2
     auto method = make_method(s, 4);
     torch::manual_seed(2);
     PpoLearner learner(s, *method, 6, 6);

@@ -88,6 +88,24 @@ TEST(Methods, Ippo2FallsBackToTheModulesOwnReward) {
   EXPECT_EQ(reward_for(RewardSignal::global, 1.0f, 2.0f, 3.0f, true), 3.0f);
 }
 
+TEST(Methods, CriticInputIsTheObservationExactlyWhenTheMethodSaysSo) {
+  // The trainer stores and gathers one tensor for both when critic_input_is_observation():
+  // then critic_input must write the observation, and otherwise something else.
+  const int modules = 3, obs = 4;
+  std::vector<float> observations(modules * obs), actions(modules * 3);
+  for (std::size_t k = 0; k < observations.size(); ++k) observations[k] = 0.5f + static_cast<float>(k);
+  for (std::size_t k = 0; k < actions.size(); ++k) actions[k] = -0.25f * static_cast<float>(k);
+  const std::vector<ModuleMask> neighbours = {0b010, 0b101, 0b010};
+  const RolloutState state{observations, actions, neighbours, obs, modules};
+  for (const char* name : {"appo", "fixed-alpha", "ippo1", "ippo2", "mfppo", "copo"}) {
+    const auto m = make_method(algo(name), modules);
+    std::vector<float> input(static_cast<std::size_t>(m->critic_input_size(obs)));
+    m->critic_input(state, 1, input);
+    const std::vector<float> own(observations.begin() + obs, observations.begin() + 2 * obs);
+    EXPECT_EQ(input == own, m->critic_input_is_observation()) << name;
+  }
+}
+
 TEST(Methods, TruncationBootstrapsAndTerminationDoesNot) {
   EXPECT_FALSE(ends_return(true, true, false)) << "an episode cut at T_max goes on in the bootstrap value";
   EXPECT_TRUE(ends_return(true, false, false));

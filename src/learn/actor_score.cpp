@@ -10,7 +10,7 @@ ActorScore::ActorScore(Actor& actor, const torch::Tensor& observations, const to
   for (std::size_t l = 0; l < layers.size(); ++l) {
     inputs_.push_back(x);
     x = torch::linear(x, layers[l]->weight, layers[l]->bias);
-    if (l + 1 < layers.size()) x = torch::tanh(x);
+    if (l + 1 < layers.size()) x = tanh_activation(x);
   }
   // With z = (a - mean) exp(-log_std): ∂ log π / ∂ mean = z exp(-log_std) and
   // ∂ log π / ∂ log_std = z² - 1, per component.

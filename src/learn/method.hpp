@@ -57,6 +57,10 @@ class Method {
   /// neighbours within d.
   virtual int critic_input_size(int observation_size) const { return observation_size; }
   virtual void critic_input(const RolloutState& state, int k, std::span<float> input) const;
+  /// Whether the critics' input is the observation itself (the default critic_input); the
+  /// trainer then stores and gathers one tensor for both. False for any method that
+  /// overrides critic_input.
+  virtual bool critic_input_is_observation() const { return true; }
   /// Whether critic_input reads the state's actions. The bootstrap state's actions are not
   /// taken yet, so the trainer stores the policy's mean action there.
   virtual bool critic_input_reads_actions() const { return false; }

@@ -14,6 +14,7 @@ class Mfppo final : public Method {
   std::vector<CriticSpec> critics() const override { return {{"V", RewardSignal::own}}; }
   int critic_input_size(int observation_size) const override { return 2 * observation_size + Env::kActionSize; }
   bool critic_input_reads_actions() const override { return true; }
+  bool critic_input_is_observation() const override { return false; }
 
   void critic_input(const RolloutState& state, int k, std::span<float> input) const override {
     const int obs = state.observation_size;

@@ -4,10 +4,31 @@
 #include <cmath>
 #include <numbers>
 
+#include "learn/vector_tanh.hpp"
+
 namespace ffr {
 namespace {
 
 const double kLogSqrtTwoPi = 0.5 * std::log(2.0 * std::numbers::pi);
+
+/// tanh on float tensors by vector_tanh, with libtorch's own backward (1 - tanh^2 from the
+/// saved output). libtorch 1.13's tanh took longer than the matrix product feeding it
+/// (docs/benchmarks.md), and a training computes it in every forward pass.
+class Tanh : public torch::autograd::Function<Tanh> {
+ public:
+  static torch::Tensor forward(torch::autograd::AutogradContext* context, const torch::Tensor& x) {
+    const torch::Tensor in = x.contiguous();
+    torch::Tensor out = torch::empty_like(in);
+    const auto n = static_cast<std::size_t>(in.numel());
+    vector_tanh(std::span<const float>(in.data_ptr<float>(), n), std::span<float>(out.data_ptr<float>(), n));
+    context->save_for_backward({out});
+    return out;
+  }
+  static torch::autograd::variable_list backward(torch::autograd::AutogradContext* context,
+                                                 const torch::autograd::variable_list& grad) {
+    return {at::tanh_backward(grad[0], context->get_saved_variables()[0])};
+  }
+};
 
 torch::nn::Linear orthogonal_linear(int in, int out, double gain) {
   torch::nn::Linear layer(in, out);
@@ -19,12 +40,16 @@ torch::nn::Linear orthogonal_linear(int in, int out, double gain) {
 
 }  // namespace
 
+torch::Tensor tanh_activation(const torch::Tensor& x) {
+  return x.scalar_type() == torch::kFloat ? Tanh::apply(x) : torch::tanh(x);
+}
+
 MlpImpl::MlpImpl(int inputs, int outputs, int hidden, int layers, double out_gain) {
   int width = inputs;
   for (int l = 0; l < layers; ++l) {
     linear_layers_.push_back(orthogonal_linear(width, hidden, std::sqrt(2.0)));
     net_->push_back(linear_layers_.back());
-    net_->push_back(torch::nn::Tanh());
+    net_->push_back(torch::nn::Functional(tanh_activation));
     width = hidden;
   }
   linear_layers_.push_back(orthogonal_linear(width, outputs, out_gain));

@@ -8,6 +8,10 @@
 
 namespace ffr {
 
+/// tanh, the hidden layers' activation: on float tensors through vector_tanh, with its own
+/// autograd node; other types go to torch::tanh.
+torch::Tensor tanh_activation(const torch::Tensor& x);
+
 /// A tanh MLP with orthogonal initialisation (gain sqrt 2 on hidden layers, `out_gain` on
 /// the output layer, zero biases), as in MAPPO practice.
 class MlpImpl : public torch::nn::Module {

@@ -171,11 +171,17 @@ std::vector<torch::Tensor> PpoLearner::network_parameters() const {
 
 torch::Tensor PpoLearner::values(const torch::Tensor& critic_input) {
   torch::NoGradGuard no_grad;
-  std::vector<torch::Tensor> values;
-  for (std::size_t k = 0; k < critics_.size(); ++k) {
-    values.push_back(normalizers_[k].denormalize(critics_[k]->forward(critic_input).squeeze(-1)));
+  const long rows = critic_input.size(0);
+  torch::Tensor values = torch::empty({static_cast<long>(critics_.size()), rows});
+  // In chunks of a minibatch: a whole rollout's hidden activations would not stay in cache.
+  for (long first = 0; first < rows; first += s_.minibatch) {
+    const torch::Tensor chunk = critic_input.slice(0, first, std::min(rows, first + s_.minibatch));
+    for (std::size_t k = 0; k < critics_.size(); ++k) {
+      values[static_cast<long>(k)].slice(0, first, first + chunk.size(0)).copy_(
+          normalizers_[k].denormalize(critics_[k]->forward(chunk).squeeze(-1)));
+    }
   }
-  return torch::stack(values);
+  return values;
 }
 
 nlohmann::json PpoLearner::update(const SampleBatch& b, Rng& rng, const CloningTerm& cloning, bool train_actor) {
@@ -212,11 +218,13 @@ nlohmann::json PpoLearner::update(const SampleBatch& b, Rng& rng, const CloningT
     const double share = static_cast<double>(idx.size(0)) / static_cast<double>(plan.rows(j));
     if (idx.size(0) > 0) {
       const torch::Tensor old_log_probs = b.log_probs.index_select(0, idx);
-      const torch::Tensor log_probs = gaussian_log_prob(actor_->mean(b.observations.index_select(0, idx)),
-                                                        actor_->log_std(), b.raw_actions.index_select(0, idx));
+      const torch::Tensor observations = b.observations.index_select(0, idx);
+      const torch::Tensor log_probs =
+          gaussian_log_prob(actor_->mean(observations), actor_->log_std(), b.raw_actions.index_select(0, idx));
       const torch::Tensor policy_loss =
           clipped_surrogate_loss(log_probs, old_log_probs, policy_advantage.values.index_select(0, idx), s_.clip);
-      const torch::Tensor critic_input = b.critic_input.index_select(0, idx);
+      const torch::Tensor critic_input =
+          b.critic_input.is_same(b.observations) ? observations : b.critic_input.index_select(0, idx);
       torch::Tensor value_loss = torch::zeros({});
       for (int k = 0; k < heads; ++k) {
         const torch::Tensor v = critics_[k]->forward(critic_input).squeeze(-1);

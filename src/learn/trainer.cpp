@@ -60,7 +60,8 @@ void configure_threads(int torch_threads, int blas_threads) {
 
 /// Preallocated rollout storage, [step][agent] row-major; row T holds the bootstrap state.
 struct Trainer::Buffers {
-  int steps, agents, obs, critic_in;
+  int steps, agents, obs;
+  int critic_in;  ///< the critics' input size; 0 when they read `observations`
   std::vector<float> observations, critic_inputs, raw, clipped, log_probs, noise, done, valid;
   std::vector<float> reward_own, reward_mf, reward_mf_or_own, reward_global;
   std::vector<ModuleMask> neighbours;
@@ -114,7 +115,7 @@ Trainer::Trainer(const RunSettings& settings, std::uint64_t seed, std::string di
   const int obs = env_->observation_size();
   learner_ = std::make_unique<PpoLearner>(l, *method_, obs, method_->critic_input_size(obs), group_);
   buffers_ = std::make_unique<Buffers>(settings_.env.episode.t_max, env_->agents(), obs,
-                                       method_->critic_input_size(obs));
+                                       method_->critic_input_is_observation() ? 0 : method_->critic_input_size(obs));
 }
 
 Trainer::~Trainer() = default;
@@ -217,8 +218,12 @@ std::optional<nlohmann::json> Trainer::iterate_unless(const std::atomic<bool>& s
   const int heads = static_cast<int>(critics.size());
 
   // Values of every stored state (one batched pass of every critic), then GAE per critic.
+  const bool shared_input = method_->critic_input_is_observation();
+  const torch::Tensor stored_observations =
+      torch::from_blob(buf.observations.data(), {static_cast<long>(used + 1) * a, buf.obs});
   const torch::Tensor critic_in =
-      torch::from_blob(buf.critic_inputs.data(), {static_cast<long>(used + 1) * a, buf.critic_in}).clone();
+      shared_input ? stored_observations
+                   : torch::from_blob(buf.critic_inputs.data(), {static_cast<long>(used + 1) * a, buf.critic_in});
   std::vector<float> values(static_cast<std::size_t>(used + 1) * a), advantages(static_cast<std::size_t>(used) * a),
       returns(static_cast<std::size_t>(used) * a);
   const torch::Tensor index = torch::tensor(keep, torch::kLong);
@@ -237,10 +242,9 @@ std::optional<nlohmann::json> Trainer::iterate_unless(const std::atomic<bool>& s
     batch.returns.push_back(gather(returns));
     batch.old_values.push_back(v.slice(0, 0, static_cast<long>(used) * a).index_select(0, index).clone());
   }
-  batch.critic_input = critic_in.slice(0, 0, static_cast<long>(used) * a).index_select(0, index);
-  batch.observations = torch::from_blob(buf.observations.data(), {static_cast<long>(used) * a, buf.obs})
-                           .index_select(0, index)
-                           .clone();
+  batch.observations = stored_observations.slice(0, 0, static_cast<long>(used) * a).index_select(0, index);
+  batch.critic_input =
+      shared_input ? batch.observations : critic_in.slice(0, 0, static_cast<long>(used) * a).index_select(0, index);
   batch.raw_actions =
       torch::from_blob(buf.raw.data(), {static_cast<long>(used) * a, kAct}).index_select(0, index).clone();
   batch.log_probs = torch::from_blob(buf.log_probs.data(), {static_cast<long>(used) * a}).index_select(0, index).clone();
@@ -298,7 +302,7 @@ int Trainer::collect(Buffers& buf, const std::atomic<bool>& stop) {
                       std::span<const float>(mean.data_ptr<float>(), static_cast<std::size_t>(mean.numel())),
                       std::span(buf.clipped).subspan(first * kAct, static_cast<std::size_t>(buf.agents) * kAct));
   }
-  write_critic_inputs(buf, t);
+  if (!method_->critic_input_is_observation()) write_critic_inputs(buf, t);
   return t;
 }
 
