@@ -217,30 +217,38 @@ std::optional<nlohmann::json> Trainer::iterate_unless(const std::atomic<bool>& s
   const auto critics = method_->critics();
   const int heads = static_cast<int>(critics.size());
 
-  // Values of every stored state (one batched pass of every critic), then GAE per critic.
+  // The critics' values (one batched pass of each), then GAE per critic.
   const bool shared_input = method_->critic_input_is_observation();
   const torch::Tensor stored_observations =
       torch::from_blob(buf.observations.data(), {static_cast<long>(used + 1) * a, buf.obs});
   const torch::Tensor critic_in =
       shared_input ? stored_observations
                    : torch::from_blob(buf.critic_inputs.data(), {static_cast<long>(used + 1) * a, buf.critic_in});
+  // GAE reads the value of every sample's state and of the state after it; the rows of
+  // stopped modules and ended worlds (most rows, once episodes end early) stay at zero.
+  std::vector<long> read;
+  for (long k = 0; k < static_cast<long>(used + 1) * a; ++k) {
+    if ((k < static_cast<long>(used) * a && buf.valid[k] > 0) || (k >= a && buf.valid[k - a] > 0)) read.push_back(k);
+  }
+  const torch::Tensor read_rows = torch::tensor(read, torch::kLong);
+  const torch::Tensor read_values = learner_->values(critic_in.index_select(0, read_rows));
   std::vector<float> values(static_cast<std::size_t>(used + 1) * a), advantages(static_cast<std::size_t>(used) * a),
       returns(static_cast<std::size_t>(used) * a);
   const torch::Tensor index = torch::tensor(keep, torch::kLong);
   SampleBatch batch;
-  const torch::Tensor all_values = learner_->values(critic_in);
+  const auto gather = [&](std::vector<float>& from) {
+    return torch::from_blob(from.data(), {static_cast<long>(from.size())}).index_select(0, index).clone();
+  };
   for (int h = 0; h < heads; ++h) {
-    const torch::Tensor v = all_values[h].contiguous();
-    std::copy(v.data_ptr<float>(), v.data_ptr<float>() + v.numel(), values.begin());
+    const torch::Tensor v = read_values[h].contiguous();
+    const float* computed = v.data_ptr<float>();
+    for (std::size_t r = 0; r < read.size(); ++r) values[static_cast<std::size_t>(read[r])] = computed[r];
     const double gamma = critics[h].global_discount ? settings_.learn.gamma_global : settings_.learn.gamma;
     compute_gae(buf.rewards(critics[h].reward), values, buf.done, used, a, gamma, settings_.learn.lambda, advantages,
                 returns);
-    const auto gather = [&](std::vector<float>& from) {
-      return torch::from_blob(from.data(), {static_cast<long>(from.size())}).index_select(0, index).clone();
-    };
     batch.advantages.push_back(gather(advantages));
     batch.returns.push_back(gather(returns));
-    batch.old_values.push_back(v.slice(0, 0, static_cast<long>(used) * a).index_select(0, index).clone());
+    batch.old_values.push_back(gather(values));
   }
   batch.observations = stored_observations.slice(0, 0, static_cast<long>(used) * a).index_select(0, index);
   batch.critic_input =
@@ -436,22 +444,26 @@ std::optional<nlohmann::json> Trainer::summarise_rollout(const Buffers& buf, int
                         {"episodes", static_cast<std::int64_t>(episodes)}};
 }
 
-void Trainer::write_metrics() const {
+void Trainer::write_metrics() {
   static const char* columns[] = {"iteration", "agent_steps", "wall_seconds", "samples", "steps", "mean_return",
                                   "MC", "AT", "CR", "policy_loss", "value_loss", "approx_kl", "clip_fraction",
                                   "log_std", "meta_weight", "alpha_mean", "alpha_min", "alpha_max", "alpha_abs_mean", "lcf_mean",
                                   "lcf_std", "bc_weight", "rollout_seconds", "update_seconds", "comm_seconds", "comm_min_seconds", "comm_max_seconds", "comm_bytes"};
   std::ostringstream csv;
-  for (std::size_t c = 0; c < std::size(columns); ++c) csv << (c ? "," : "") << columns[c];
-  csv << '\n';
-  for (const nlohmann::json& row : history_) {
+  if (metrics_rows_ == 0) {
+    for (std::size_t c = 0; c < std::size(columns); ++c) csv << (c ? "," : "") << columns[c];
+    csv << '\n';
+  }
+  for (; metrics_rows_ < history_.size(); ++metrics_rows_) {
+    const nlohmann::json& row = history_[metrics_rows_];
     for (std::size_t c = 0; c < std::size(columns); ++c) {
       csv << (c ? "," : "");
       if (row.contains(columns[c])) csv << row[columns[c]].dump();
     }
     csv << '\n';
   }
-  write_file_atomic(dir_ + "/metrics.csv", csv.str());
+  metrics_csv_ += csv.str();
+  write_file_atomic(dir_ + "/metrics.csv", metrics_csv_);
 }
 
 void Trainer::save_checkpoint() const {

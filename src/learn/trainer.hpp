@@ -86,7 +86,8 @@ class Trainer {
   void write_critic_inputs(Buffers& buf, int last) const;
   /// The rollout's figures over every process; nullopt when some process was stopped.
   std::optional<nlohmann::json> summarise_rollout(const Buffers& buf, int steps, std::size_t samples) const;
-  void write_metrics() const;
+  /// Rewrites metrics.csv atomically, serialising only the rows new since the last call.
+  void write_metrics();
 
   RunSettings settings_;
   std::uint64_t seed_;
@@ -103,6 +104,8 @@ class Trainer {
   std::int64_t agent_steps_ = 0;
   double elapsed_ = 0;
   std::vector<nlohmann::json> history_;
+  std::string metrics_csv_;         ///< metrics.csv's text for the first metrics_rows_ rows
+  std::size_t metrics_rows_ = 0;
   Demonstrations demos_;
 };
 
