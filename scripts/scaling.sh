@@ -24,6 +24,7 @@ seed=${SEED:-1}
 [[ -x $ffr ]] || { echo "error: $ffr is not built (run scripts/build.sh)" >&2; exit 2; }
 mkdir -p "$(dirname "$csv")" runs/scaling
 tmp="$csv.tmp.$$"
+trap 'rm -f "$tmp"' EXIT
 echo "algo,task,modules,worlds,processes,agent_steps,wall_seconds,agent_steps_per_s,iterations,comm_share,comm_bytes_per_iteration" >"$tmp"
 for algo in $algos; do
   for np in 1 "$ranks"; do

@@ -52,6 +52,7 @@ def parse_args(argv=None):
     p.add_argument("--hidden", type=int, default=64, help="units per hidden layer (two layers)")
     p.add_argument("--log-std-init", type=float, nargs=3, default=[-0.5, -0.5, -1.5],
                    help="initial log-std of sigma1, sigma2, delta_link (small link noise: hold, not flicker)")
+    p.add_argument("--log", default="", help="write the per-iteration summaries to this CSV file at the end")
     return p.parse_args(argv)
 
 
@@ -131,7 +132,8 @@ def train(args):
                 _, new_log_prob, new_value = agent.act(b_obs[idx], b_actions[idx])
                 ratio = (new_log_prob - b_log_probs[idx]).exp()
                 adv = b_advantages[idx]
-                adv = (adv - adv.mean()) / (adv.std() + 1e-8)
+                # The population std: the last minibatch may hold a single sample.
+                adv = (adv - adv.mean()) / (adv.std(unbiased=False) + 1e-8)
                 policy_loss = -torch.min(ratio * adv, ratio.clamp(1 - args.clip, 1 + args.clip) * adv).mean()
                 value_loss = 0.5 * (new_value - b_returns[idx]).pow(2).mean()
                 optimizer.zero_grad()
@@ -151,5 +153,15 @@ def train(args):
     return history
 
 
+def write_log(path, history):
+    with open(path, "w") as f:
+        f.write("agent_steps,seconds,MC,CR,episodes\n")
+        for h in history:
+            f.write(f"{h['agent_steps']},{h['seconds']:.4f},{h['MC']:.4f},{h['CR']:.4f},{h['episodes']}\n")
+
+
 if __name__ == "__main__":
-    train(parse_args())
+    arguments = parse_args()
+    summaries = train(arguments)
+    if arguments.log:
+        write_log(arguments.log, summaries)
