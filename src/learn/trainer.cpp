@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdio>
 #include <limits>
+#include <numeric>
 #include <sstream>
 
 #include "core/progress.hpp"
@@ -67,6 +68,7 @@ struct Trainer::Buffers {
   std::vector<ModuleMask> neighbours;
   std::vector<float> coordination;
   std::vector<std::uint8_t> acting;    ///< per agent: it acts in the step being taken
+  std::vector<long> acting_agents;     ///< the agents that act, in order (capacity: all)
   std::vector<float> returns;          ///< per agent: its return so far in this rollout
   std::vector<EpisodeMetrics> finals;  ///< the metrics of every world's ended episode
 
@@ -78,7 +80,9 @@ struct Trainer::Buffers {
         valid(static_cast<std::size_t>(t) * a), reward_own(static_cast<std::size_t>(t) * a),
         reward_mf(static_cast<std::size_t>(t) * a), reward_mf_or_own(static_cast<std::size_t>(t) * a),
         reward_global(static_cast<std::size_t>(t) * a), neighbours(static_cast<std::size_t>(t + 1) * a),
-        coordination(a), acting(a), returns(a) {}
+        coordination(a), acting(a), returns(a) {
+    acting_agents.reserve(static_cast<std::size_t>(a));
+  }
 
   static constexpr RewardSignal kSignals[] = {RewardSignal::own, RewardSignal::mean_field,
                                               RewardSignal::mean_field_or_own, RewardSignal::global};
@@ -304,7 +308,9 @@ int Trainer::collect(Buffers& buf, const std::atomic<bool>& stop) {
   if (method_->critic_input_reads_actions()) {
     // The bootstrap state's neighbours have not acted yet; their mean action there is the
     // policy's mean action, so the critic sees an input like those it was trained on.
-    const torch::Tensor mean = policy_mean(buf, t);
+    buf.acting_agents.resize(static_cast<std::size_t>(buf.agents));
+    std::iota(buf.acting_agents.begin(), buf.acting_agents.end(), 0L);
+    const torch::Tensor mean = policy_mean(buf, t, buf.acting_agents);
     const std::size_t first = static_cast<std::size_t>(t) * buf.agents;
     action_map_.apply(std::span(buf.observations).subspan(first * buf.obs, static_cast<std::size_t>(buf.agents) * buf.obs),
                       std::span<const float>(mean.data_ptr<float>(), static_cast<std::size_t>(mean.numel())),
@@ -346,24 +352,35 @@ void Trainer::store_state(Buffers& buf, int t) const {
   }
 }
 
-torch::Tensor Trainer::policy_mean(Buffers& buf, int t) const {
+torch::Tensor Trainer::policy_mean(Buffers& buf, int t, std::span<long> agents) const {
   torch::NoGradGuard no_grad;
-  return learner_->actor()
-      ->mean(torch::from_blob(buf.observations.data() + static_cast<std::ptrdiff_t>(t) * buf.agents * buf.obs,
-                              {buf.agents, buf.obs}))
-      .contiguous();
+  const torch::Tensor observations = torch::from_blob(
+      buf.observations.data() + static_cast<std::ptrdiff_t>(t) * buf.agents * buf.obs, {buf.agents, buf.obs});
+  if (agents.size() == static_cast<std::size_t>(buf.agents)) return learner_->actor()->mean(observations).contiguous();
+  const torch::Tensor rows = torch::from_blob(agents.data(), {static_cast<long>(agents.size())}, torch::kLong);
+  return learner_->actor()->mean(observations.index_select(0, rows)).contiguous();
 }
 
 void Trainer::sample_actions(Buffers& buf, int t) {
   const int a = buf.agents;
-  const torch::Tensor mean = policy_mean(buf, t);
-  const std::span<const float> mu(mean.data_ptr<float>(), static_cast<std::size_t>(a) * kAct);
+  // Only acting modules' actions are executed and learned from. The others hold still
+  // (0), and the actor runs on the acting rows alone: late in training, when episodes end
+  // early, they are a small part of the rows.
+  const std::span<const std::uint8_t> active = env_->active();
+  buf.acting_agents.clear();
+  for (int k = 0; k < a; ++k) {
+    if (active[static_cast<std::size_t>(k)]) buf.acting_agents.push_back(k);
+  }
+  const torch::Tensor mean = policy_mean(buf, t, buf.acting_agents);
   const std::span<const float> log_std(learner_->actor()->log_std().data_ptr<float>(), kAct);
   const std::size_t first = static_cast<std::size_t>(t) * a * kAct;
-  for (int k = 0; k < a; ++k) {
-    const std::size_t at = first + static_cast<std::size_t>(k) * kAct;
+  std::fill(buf.raw.begin() + static_cast<std::ptrdiff_t>(first),
+            buf.raw.begin() + static_cast<std::ptrdiff_t>(first + static_cast<std::size_t>(a) * kAct), 0.0f);
+  for (std::size_t r = 0; r < buf.acting_agents.size(); ++r) {
+    const auto k = static_cast<std::size_t>(buf.acting_agents[r]);
+    const std::size_t at = first + k * kAct;
     buf.log_probs[static_cast<std::size_t>(t) * a + k] = static_cast<float>(
-        sample_gaussian(mu.subspan(static_cast<std::size_t>(k) * kAct, kAct), log_std, rng_,
+        sample_gaussian(std::span<const float>(mean.data_ptr<float>() + r * kAct, kAct), log_std, rng_,
                         std::span(buf.raw).subspan(at, kAct), std::span(buf.clipped).subspan(at, kAct)));
   }
   // What the modules execute is the base's action plus the raw sample, clipped; the
@@ -371,6 +388,12 @@ void Trainer::sample_actions(Buffers& buf, int t) {
   const std::size_t rows = static_cast<std::size_t>(a);
   action_map_.apply(std::span(buf.observations).subspan(static_cast<std::size_t>(t) * rows * buf.obs, rows * buf.obs),
                     std::span(buf.raw).subspan(first, rows * kAct), std::span(buf.clipped).subspan(first, rows * kAct));
+  for (int k = 0; k < a; ++k) {
+    if (!active[static_cast<std::size_t>(k)]) {
+      std::fill_n(buf.clipped.begin() + static_cast<std::ptrdiff_t>(first + static_cast<std::size_t>(k) * kAct), kAct,
+                  0.0f);
+    }
+  }
 }
 
 void Trainer::step_worlds(Buffers& buf, int t) {

@@ -4,6 +4,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -80,7 +81,8 @@ class Trainer {
   void begin_rollout(Buffers& buf);
   bool any_world_running() const;
   void store_state(Buffers& buf, int t) const;
-  torch::Tensor policy_mean(Buffers& buf, int t) const;
+  /// The actor's mean action at stored state t for `agents` (indices, in order), [agents, 3].
+  torch::Tensor policy_mean(Buffers& buf, int t, std::span<long> agents) const;
   void sample_actions(Buffers& buf, int t);
   void step_worlds(Buffers& buf, int t);
   void write_critic_inputs(Buffers& buf, int last) const;
