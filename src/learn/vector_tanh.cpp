@@ -6,11 +6,13 @@
 #if defined(__x86_64__)
 #include <immintrin.h>
 
-// glibc's libmvec (GLIBC_2.35), under the x86-64 vector function ABI's names.
+// glibc's libmvec (GLIBC_2.35), under the x86-64 vector function ABI's names. Each is
+// declared with the instruction set it needs, so that its vector arguments are passed in
+// that set's registers.
 extern "C" {
 __m128 _ZGVbN4v_tanhf(__m128);
-__m256 _ZGVdN8v_tanhf(__m256);
-__m512 _ZGVeN16v_tanhf(__m512);
+__attribute__((target("avx2"))) __m256 _ZGVdN8v_tanhf(__m256);
+__attribute__((target("avx512f"))) __m512 _ZGVeN16v_tanhf(__m512);
 }
 #endif
 
