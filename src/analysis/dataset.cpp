@@ -28,8 +28,14 @@ using hdf5::Id;
 
 constexpr char kFormat[] = "ffr-demonstrations";
 constexpr int kFormatVersion = 1;
-// Reading a dataset takes seconds even for large ones; a child still busy after this has hung.
-constexpr std::chrono::seconds kReadTimeLimit{600};
+/// How long the isolated first read may take: 10 s, plus 1 s per MB of file. A child still
+/// busy after that has hung; fuzzing found a malformed 39 KB file that kept libhdf5 busy
+/// for minutes.
+std::chrono::seconds read_time_limit(const std::string& path) {
+  std::error_code ec;
+  const std::uintmax_t bytes = fs::file_size(path, ec);
+  return std::chrono::seconds(10 + (ec ? 0 : static_cast<long>(bytes / 1'000'000)));
+}
 
 /// Plays one episode, keeping every step's observation, the emitted actions and the
 /// outcome. The observation is taken after begin_episode, which may set coordination.
@@ -356,7 +362,7 @@ Dataset read_dataset(const std::string& path) {
   // libhdf5 crashes on some malformed files (fuzzing found two places, docs/reliability.md),
   // so a first read in a child process turns a crash into an Error; it costs one more read.
   // The arrays are the file's contents, compressed: allow for their expansion.
-  run_isolated([&] { read_in_process(path); }, "cannot read dataset '" + path + "'", kReadTimeLimit,
+  run_isolated([&] { read_in_process(path); }, "cannot read dataset '" + path + "'", read_time_limit(path),
                read_budget(path, 16));
   return read_in_process(path);
 }
