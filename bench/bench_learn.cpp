@@ -1,6 +1,7 @@
 // Training cost: end-to-end agent-steps/s of whole iterations (collection, GAE, PPO epochs,
 // meta step), and the PPO update's cost per 1,000 samples, at 1 and 2 libtorch threads and
-// 1 and 2 OpenBLAS threads.
+// 1 and 2 OpenBLAS threads; and one minibatch's hidden activation: the first layer's
+// product, libtorch's tanh and vector_tanh on its 2,048 x 64 output.
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
@@ -8,6 +9,7 @@
 #include <filesystem>
 
 #include "learn/trainer.hpp"
+#include "learn/vector_tanh.hpp"
 
 namespace {
 
@@ -72,7 +74,41 @@ void update(benchmark::State& state) {
   state.counters["ms_per_1k_samples"] = 1e3 * seconds / (static_cast<double>(state.iterations()) * n / 1000.0);
 }
 
+/// A 2,048-row minibatch through a 77 -> 64 layer, then tanh; one thread of each library.
+struct Activation {
+  Activation() {
+    configure_threads(1, 1);
+    torch::manual_seed(0);
+  }
+  torch::Tensor input = torch::randn({2048, 77}), weight = torch::randn({64, 77}), bias = torch::randn({64});
+  torch::Tensor hidden = torch::addmm(bias, input, weight.t());
+};
+
+void activation_product(benchmark::State& state) {
+  Activation a;
+  for (auto _ : state) benchmark::DoNotOptimize(torch::addmm(a.bias, a.input, a.weight.t()));
+}
+
+void activation_libtorch_tanh(benchmark::State& state) {
+  Activation a;
+  for (auto _ : state) benchmark::DoNotOptimize(torch::tanh(a.hidden));
+}
+
+void activation_vector_tanh(benchmark::State& state) {
+  Activation a;
+  torch::Tensor out = torch::empty_like(a.hidden);
+  const auto n = static_cast<std::size_t>(a.hidden.numel());
+  for (auto _ : state) {
+    vector_tanh(std::span<const float>(a.hidden.data_ptr<float>(), n), std::span<float>(out.data_ptr<float>(), n));
+    benchmark::DoNotOptimize(out.data_ptr<float>());
+  }
+}
+
 }  // namespace
+
+BENCHMARK(activation_product)->Unit(benchmark::kMicrosecond);
+BENCHMARK(activation_libtorch_tanh)->Unit(benchmark::kMicrosecond);
+BENCHMARK(activation_vector_tanh)->Unit(benchmark::kMicrosecond);
 
 // {libtorch threads, OpenBLAS threads}
 // APPO's default meta estimator is the per-sample one; appo_factorised is CoPO's form.
