@@ -56,6 +56,7 @@ endif()
 
 include(cmake/ProjectOptions.cmake)
 include(cmake/Version.cmake)
+include(cmake/TorchPch.cmake)
 
 add_subdirectory(src/deploy)
 add_subdirectory(src/core)

@@ -3,6 +3,7 @@ file(GLOB learn_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(ffr_learn STATIC ${learn_sources})
 target_link_libraries(ffr_learn PUBLIC ffr_env ffr_deploy ${TORCH_LIBRARIES} PRIVATE ${CMAKE_DL_LIBS})
 ffr_project_target(ffr_learn)
+ffr_use_torch_pch(ffr_learn)
 # vector_tanh calls glibc's vector math library on x86-64.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   target_link_libraries(ffr_learn PRIVATE mvec)
