@@ -21,7 +21,9 @@ struct PolicyOptions {
   void add_to(CLI::App& command) {
     command.add_option("--policies", policies, "Folder of trained runs named <method>-<task>-s<seed>")
         ->capture_default_str();
-    command.add_option("--method", method, "The method whose policies are analysed")->capture_default_str();
+    command.add_option("--method", method, "The method whose policies are analysed")
+        ->check(names_of<Algorithm>())
+        ->capture_default_str();
     command.add_option("--seeds", seeds, "Policy seeds (runs)")->delimiter(',')->capture_default_str();
     command.add_flag("--train-missing", train_missing,
                      "Train absent policies (and finish interrupted ones) with the settings given");
@@ -32,11 +34,13 @@ struct PolicyOptions {
   /// The environment and learner of --config, --set (learn.* included, as for ffr train),
   /// the dedicated settings flags and --steps.
   RunSettings run_settings(const SettingsOptions& settings) const {
-    std::vector<std::string> overrides = settings.all_overrides();
-    if (steps > 0) overrides.push_back("learn.steps=" + std::to_string(steps));
-    return load_run_settings(settings.config, overrides);
+    return settings.resolve_run([this](LearnSettings& learn) {
+      if (steps > 0) learn.steps = steps;
+    });
   }
-  PolicySource source(const LearnSettings& learn) const { return {policies, method, seeds, train_missing, learn, {}}; }
+  PolicySource source(const LearnSettings& learn) const {
+    return {policies, parse_name<Algorithm>("--method:", method), seeds, train_missing, learn, {}};
+  }
 };
 
 std::string invocation(const CLI::App& command) { return "ffr analyze " + command.get_name() + "\n" + command.config_to_str(); }
@@ -67,9 +71,9 @@ struct SchellingCommand {
 
 void SchellingCommand::operator()() const {
   SchellingOptions o = so;
-  std::vector<std::string> overrides = options.all_overrides();
-  if (steps > 0) overrides.push_back("learn.steps=" + std::to_string(steps));
-  o.base = load_run_settings(options.config, overrides);
+  o.base = options.resolve_run([this](LearnSettings& learn) {
+    if (steps > 0) learn.steps = steps;
+  });
   o.test = ao.test;
   o.planner = ao.planner();
   o.out = ao.out_or("schelling", o.base.env.task.name);

@@ -21,12 +21,14 @@ struct CompareCommand {
 
 void CompareCommand::operator()() const {
   CompareOptions o = co;
-  const std::vector<RunSettings> runs =
-      options.resolve_each_run(steps > 0 ? std::vector<std::string>{"learn.steps=" + std::to_string(steps)}
-                                         : std::vector<std::string>{});
+  const std::vector<RunSettings> runs = options.resolve_each_run([this](LearnSettings& learn) {
+    if (steps > 0) learn.steps = steps;
+  });
   for (const RunSettings& r : runs) o.tasks.push_back(r.env);
   o.policies.learn = runs.front().learn;
-  o.methods = methods.empty() ? std::vector<std::string>{} : split_list(methods, "--methods");
+  if (!methods.empty()) {
+    for (const std::string& name : split_list(methods, "--methods")) o.methods.push_back(parse_name<Algorithm>("--methods:", name));
+  }
   o.test = ao.test;
   o.greedy = !no_greedy;
   o.planner = ao.planner();

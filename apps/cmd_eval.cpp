@@ -1,7 +1,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
-#include "analysis/rollout.hpp"
+#include "analysis/rollout_output.hpp"
 #include "commands.hpp"
 #include "env/controller.hpp"
 #include "env/observation.hpp"
@@ -28,8 +28,9 @@ void EvalCommand::operator()() const {
   EnvSettings s;
   if (options.config.empty()) {
     nlohmann::json base = PolicyController(file, deterministic, 0).settings().env;
-    apply_overrides(base, options.all_overrides());
+    apply_overrides(base, options.overrides);
     from_json(base, s);
+    options.apply(s);
     validate(s);
   } else {
     s = options.resolve();

@@ -3,7 +3,7 @@
 #include <optional>
 
 #include "analysis/planning_controller.hpp"
-#include "analysis/rollout.hpp"
+#include "analysis/rollout_output.hpp"
 #include "commands.hpp"
 #include "core/error.hpp"
 #include "core/file_io.hpp"

@@ -2,7 +2,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
-#include "analysis/rollout.hpp"
+#include "analysis/rollout_output.hpp"
 #include "commands.hpp"
 
 namespace ffr::cli {

@@ -21,9 +21,9 @@ struct SweepAlphaCommand {
 
 void SweepAlphaCommand::operator()() const {
   SweepOptions o = so;
-  std::vector<std::string> overrides = options.all_overrides();
-  if (steps > 0) overrides.push_back("learn.steps=" + std::to_string(steps));
-  o.base = load_run_settings(options.config, overrides);
+  o.base = options.resolve_run([this](LearnSettings& learn) {
+    if (steps > 0) learn.steps = steps;
+  });
   o.seeds.clear();
   for (int s = 1; s <= seeds; ++s) o.seeds.push_back(static_cast<std::uint64_t>(s));
   o.test = ao.test;

@@ -29,16 +29,17 @@ void TrainCommand::operator()() const {
   if (!resume.empty()) {
     outcome = resume_run(resume, stop_on_signal(), true, group);
   } else {
-    std::vector<std::string> overrides = options.all_overrides();
-    if (!algo.empty()) overrides.push_back("learn.algo=" + algo);
-    if (command->count("--alpha") > 0) overrides.push_back("learn.alpha=" + std::to_string(alpha));
-    if (steps > 0) overrides.push_back("learn.steps=" + std::to_string(steps));
-    if (!warm_start.empty()) overrides.push_back("learn.warm_start=" + warm_start);
-    // Cloning fits absolute actions, so a warm start trains without a base unless told otherwise.
-    if (!base.empty() || !warm_start.empty()) overrides.push_back("learn.base=" + (base.empty() ? "none" : base));
-    if (!init_from.empty()) overrides.push_back("learn.init_from=" + init_from);
-    outcome = train_new_run(load_run_settings(options.config, overrides), seed, out,
-                            overwrite.existing(), stop_on_signal(), true, group);
+    const RunSettings settings = options.resolve_run([this](LearnSettings& learn) {
+      if (!algo.empty()) learn.algo = parse_name<Algorithm>("--algo:", algo);
+      if (command->count("--alpha") > 0) learn.alpha = alpha;
+      if (steps > 0) learn.steps = steps;
+      if (!warm_start.empty()) learn.warm_start = warm_start;
+      // Cloning fits absolute actions, so a warm start trains without a base unless told otherwise.
+      if (!base.empty()) learn.base = parse_name<BaseController>("--base:", base);
+      else if (!warm_start.empty()) learn.base = BaseController::none;
+      if (!init_from.empty()) learn.init_from = init_from;
+    });
+    outcome = train_new_run(settings, seed, out, overwrite.existing(), stop_on_signal(), true, group);
   }
   if (!group.is_root()) return;
   const std::string dir = resume.empty() ? out : resume;
@@ -56,9 +57,10 @@ void add_train(CLI::App& app, Run& run) {
   const auto c = std::make_shared<TrainCommand>();
   c->command = train;
   c->options.add_to(*train);
-  train->add_option("--algo", c->algo, "appo, ippo1, ippo2, mfppo, copo or fixed-alpha");
+  train->add_option("--algo", c->algo, name_choices<Algorithm>())->check(names_of<Algorithm>());
   train->add_option("--alpha", c->alpha, "The frozen alpha of fixed-alpha")->check(CLI::Range(-1.0, 1.0));
-  train->add_option("--base", c->base, "none, or greedy: the policy learns a correction to the greedy controller");
+  train->add_option("--base", c->base, "none, or greedy: the policy learns a correction to the greedy controller")
+      ->check(names_of<BaseController>());
   train->add_option("--steps", c->steps, "Budget in agent-steps")->check(CLI::PositiveNumber);
   train->add_option("--seed", c->seed, "Run seed")->capture_default_str();
   auto* warm_opt = train->add_option("--warm-start", c->warm_start,

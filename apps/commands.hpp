@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "analysis/experiment.hpp"
+#include "analysis/stop_signal.hpp"
 #include "core/output_folder.hpp"
 #include "env/settings.hpp"
 #include "plan/plan_settings.hpp"
@@ -38,15 +39,29 @@ struct SettingsOptions {
   std::string termination;
 
   void add_to(CLI::App& command);
-  /// --set overrides followed by the dedicated flags as overrides.
-  std::vector<std::string> all_overrides() const;
+  /// The dedicated flags (--task, --modules, --termination) set on `env`.
+  void apply(EnvSettings& env) const;
   /// The file's settings, then --set overrides, then the dedicated flags; validated.
   EnvSettings resolve() const;
   /// resolve() once per task of a comma-separated --task list (commands over several tasks).
   std::vector<EnvSettings> resolve_each_task() const;
-  /// Environment and learner (learn.* overrides allowed) once per task, `extra` overrides last.
-  std::vector<RunSettings> resolve_each_run(const std::vector<std::string>& extra = {}) const;
+  /// Environment and learner (learn.* overrides allowed), then `learn`: the command's own
+  /// flags, typed, set on the learner last; validated.
+  RunSettings resolve_run(const std::function<void(LearnSettings&)>& learn = {}) const;
+  /// resolve_run() once per task of a comma-separated --task list.
+  std::vector<RunSettings> resolve_each_run(const std::function<void(LearnSettings&)>& learn = {}) const;
 };
+
+/// A CLI11 check that `text` names a value of E (its message lists the names); convert
+/// the checked text with parse_name.
+template <NamedEnum E>
+CLI::Validator names_of() {
+  return CLI::Validator(
+      [](const std::string& text) -> std::string {
+        return value_named<E>(text) ? "" : "'" + text + "' is unknown: use " + name_choices<E>();
+      },
+      "");
+}
 
 /// The planner options of plan, dataset and compare: --planner, --optimizer, --param
 /// key=value (an OMPL parameter of the planner), --plan-config FILE and --plan-set

@@ -15,8 +15,8 @@ void SettingsOptions::add_to(CLI::App& command) {
   command.add_option("--task", task,
                      "Task: r2t, r2a, r2phi, or START:TARGET with built-in shape names or shape files");
   command.add_option("--modules", modules, "Number of modules (built-in shapes)")->check(CLI::Range(1, 64));
-  command.add_option("--termination", termination, "Termination: distributed, global or fixed")
-      ->check(CLI::IsMember({"distributed", "global", "fixed"}));
+  command.add_option("--termination", termination, "Termination: " + name_choices<TerminationMode>())
+      ->check(names_of<TerminationMode>());
 }
 
 void refuse_integer_overflow(CLI::App& app) {
@@ -45,24 +45,24 @@ CLI::Option* OverwriteOption::add_to(CLI::App& command) {
   return command.add_flag("--overwrite", overwrite, "Write into --out even when it already holds results (they are replaced)");
 }
 
-std::vector<std::string> SettingsOptions::all_overrides() const {
-  std::vector<std::string> all = overrides;
+void SettingsOptions::apply(EnvSettings& env) const {
   if (!task.empty()) {
     const auto colon = task.find(':');
     if (colon == std::string::npos) {
-      all.push_back("task.name=" + task);
+      env.task.name = task;
     } else {
-      all.push_back("task.name=custom");
-      all.push_back("task.start=" + task.substr(0, colon));
-      all.push_back("task.target=" + task.substr(colon + 1));
+      env.task.name = "custom";
+      env.task.start = task.substr(0, colon);
+      env.task.target = task.substr(colon + 1);
     }
   }
-  if (modules > 0) all.push_back("task.modules=" + std::to_string(modules));
-  if (!termination.empty()) all.push_back("episode.termination=" + termination);
-  return all;
+  if (modules > 0) env.task.modules = modules;
+  if (!termination.empty()) env.episode.termination = parse_name<TerminationMode>("--termination:", termination);
 }
 
-EnvSettings SettingsOptions::resolve() const { return load_env_settings(config, all_overrides()); }
+EnvSettings SettingsOptions::resolve() const {
+  return load_env_settings(config, overrides, [this](EnvSettings& env) { apply(env); });
+}
 
 namespace {
 
@@ -88,12 +88,15 @@ std::vector<EnvSettings> SettingsOptions::resolve_each_task() const {
   return each_task(*this, [](const SettingsOptions& one) { return one.resolve(); });
 }
 
-std::vector<RunSettings> SettingsOptions::resolve_each_run(const std::vector<std::string>& extra) const {
-  return each_task(*this, [&](const SettingsOptions& one) {
-    std::vector<std::string> all = one.all_overrides();
-    all.insert(all.end(), extra.begin(), extra.end());
-    return load_run_settings(one.config, all);
+RunSettings SettingsOptions::resolve_run(const std::function<void(LearnSettings&)>& learn) const {
+  return load_run_settings(config, overrides, [&](RunSettings& run) {
+    apply(run.env);
+    if (learn) learn(run.learn);
   });
+}
+
+std::vector<RunSettings> SettingsOptions::resolve_each_run(const std::function<void(LearnSettings&)>& learn) const {
+  return each_task(*this, [&](const SettingsOptions& one) { return one.resolve_run(learn); });
 }
 
 }  // namespace ffr::cli

@@ -22,7 +22,7 @@ EnvSettings steady_settings() {
   EnvSettings s;
   s.faults.latch_break_force = 0.0;  // the default (bounce) breaks latches under random motor forces
   s.episode.t_max = 1 << 30;
-  s.episode.termination = "fixed";
+  s.episode.termination = TerminationMode::fixed;
   s.episode.fixed_steps = 1 << 30;
   s.task.jitter = 0.0;  // the raw loop starts from the exact lattice too
   return s;

@@ -15,7 +15,7 @@ namespace {
 
 using namespace ffr;
 
-RunSettings r2t12(const std::string& algo, int torch_threads, const std::string& meta_estimator = "auto") {
+RunSettings r2t12(Algorithm algo, int torch_threads, MetaEstimator meta_estimator = MetaEstimator::automatic) {
   RunSettings s;
   s.env.task.modules = 12;
   s.learn.algo = algo;
@@ -32,7 +32,7 @@ std::string scratch() {
 
 /// Args: libtorch threads, OpenBLAS threads. One iteration = 16 worlds x 12 modules until
 /// their episodes end.
-void train_iteration(benchmark::State& state, const std::string& algo, const std::string& meta_estimator) {
+void train_iteration(benchmark::State& state, Algorithm algo, MetaEstimator meta_estimator) {
   Trainer trainer(r2t12(algo, static_cast<int>(state.range(0)), meta_estimator), 1, scratch());
   configure_threads(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   std::int64_t samples = 0;
@@ -47,7 +47,7 @@ void train_iteration(benchmark::State& state, const std::string& algo, const std
 
 /// The PPO update alone on a synthetic batch, reported per 1,000 samples.
 void update(benchmark::State& state) {
-  const RunSettings s = r2t12("appo", static_cast<int>(state.range(0)));
+  const RunSettings s = r2t12(Algorithm::appo, static_cast<int>(state.range(0)));
   configure_threads(s.learn.torch_threads, static_cast<int>(state.range(1)));
   retain_freed_memory();
   auto method = make_method(s.learn, 12);
@@ -112,11 +112,11 @@ BENCHMARK(activation_vector_tanh)->Unit(benchmark::kMicrosecond);
 
 // {libtorch threads, OpenBLAS threads}
 // APPO's default meta estimator is the per-sample one; appo_factorised is CoPO's form.
-BENCHMARK_CAPTURE(train_iteration, appo, std::string("appo"), std::string("auto"))
+BENCHMARK_CAPTURE(train_iteration, appo, Algorithm::appo, MetaEstimator::automatic)
     ->Args({1, 1})->Args({2, 1})->Args({1, 2})->Unit(benchmark::kSecond)->Iterations(3)->UseRealTime();
-BENCHMARK_CAPTURE(train_iteration, appo_factorised, std::string("appo"), std::string("copo"))
+BENCHMARK_CAPTURE(train_iteration, appo_factorised, Algorithm::appo, MetaEstimator::copo)
     ->Args({1, 1})->Unit(benchmark::kSecond)->Iterations(3)->UseRealTime();
-BENCHMARK_CAPTURE(train_iteration, ippo1, std::string("ippo1"), std::string("auto"))
+BENCHMARK_CAPTURE(train_iteration, ippo1, Algorithm::ippo1, MetaEstimator::automatic)
     ->Args({1, 1})->Unit(benchmark::kSecond)->Iterations(3)->UseRealTime();
 BENCHMARK(update)->Args({1, 1})->Args({2, 1})->Args({1, 2})->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
 

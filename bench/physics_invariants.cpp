@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   EnvSettings settings;
-  settings.episode.termination = "fixed";
+  settings.episode.termination = TerminationMode::fixed;
   settings.episode.fixed_steps = 500;  // restart from the dense start shape every 500 steps
   settings.episode.t_max = 500;
   std::printf("%-10s %3s %8s %10s %9s %11s %10s %9s %8s %7s\n", "shape", "N", "links", "steps", "min dist",

@@ -67,8 +67,8 @@ class PyPolicy {
     return actions;
   }
 
-  std::string algorithm() const { return controller_.settings().learn.algo; }
-  std::string base() const { return controller_.settings().learn.base; }
+  std::string algorithm() const { return name_of(controller_.settings().learn.algo); }
+  std::string base() const { return name_of(controller_.settings().learn.base); }
   int observation_size() const { return controller_.info().observation_size; }
   int trained_modules() const { return controller_.info().modules; }
   std::string task() const { return controller_.settings().env.task.name; }

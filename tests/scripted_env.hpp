@@ -9,7 +9,7 @@ inline EnvSettings scripted_settings(int modules) {
   EnvSettings s;
   s.task.jitter = 0;
   s.task.modules = modules;
-  s.episode.termination = "fixed";
+  s.episode.termination = TerminationMode::fixed;
   s.episode.fixed_steps = 1000;
   s.episode.t_max = 1000;
   s.reward.c_c = 0;  // rewards as equation (1) gives them; a test of the cost sets its own

@@ -51,6 +51,14 @@ void expect_error(const Outcome& o, const std::string& fragment) {
   EXPECT_EQ(std::count(o.output.begin(), o.output.end(), '\n'), 1) << o.output;
 }
 
+/// A flag the command line itself refuses: its one message, then the pointer to --help.
+void expect_usage_error(const Outcome& o, const std::string& fragment) {
+  EXPECT_EQ(o.status, 2) << o.output;
+  EXPECT_THAT(o.output, HasSubstr("ffr: error: " + fragment));
+  EXPECT_THAT(o.output, HasSubstr("Run with --help for usage."));
+  EXPECT_EQ(std::count(o.output.begin(), o.output.end(), '\n'), 2) << o.output;
+}
+
 TEST_F(Cli, MalformedJsonNamesFileAndLine) {
   const std::string f = write("bad.json", "{\n  \"name\": \"x\",\n  \"modules\": [ {\"x\": 0 \n");
   const Outcome o = ffr("shapes validate " + f);
@@ -259,7 +267,8 @@ TEST_F(Cli, DatasetRecordsAScriptedControllerInsteadOfThePlanner) {
 }
 
 TEST_F(Cli, TrainRefusesAnUnknownBaseAndAnInitFromOfAnotherLayout) {
-  expect_error(ffr("train --base planner --out " + (dir_ / "x").string()), "learn.base");
+  expect_usage_error(ffr("train --base planner --out " + (dir_ / "x").string()),
+                     "--base: 'planner' is unknown: use none or greedy");
   const std::string source = (dir_ / "source").string();
   const std::string tiny = " --modules 6 --steps 1 --set learn.worlds=1 --set learn.env_threads=1 --set episode.t_max=20";
   ASSERT_EQ(ffr("train --algo ippo1 --base greedy" + tiny + " --out " + source).status, 0);
@@ -274,6 +283,24 @@ TEST_F(Cli, TrainRefusesAnUnknownBaseAndAnInitFromOfAnotherLayout) {
   const nlohmann::json j = nlohmann::json::parse(settings);
   EXPECT_EQ(j["settings"]["learn"]["init_from"], source);
   EXPECT_EQ(j["settings"]["learn"]["base"], "greedy");
+}
+
+TEST_F(Cli, TrainFlagsReachTheSettingsTypedAndNamesAreCheckedByFlag) {
+  expect_usage_error(ffr("train --algo ppo --out " + (dir_ / "x").string()),
+                     "--algo: 'ppo' is unknown: use appo, ippo1, ippo2, mfppo, copo or fixed-alpha");
+  expect_error(ffr("compare --task r2t --methods appo,ppo9 --out " + (dir_ / "c").string()), "--methods: 'ppo9' is unknown");
+  // A flag's value is the setting itself, not its text: every digit of --alpha arrives.
+  const std::string tiny = " --modules 6 --steps 1 --set learn.worlds=1 --set learn.env_threads=1 --set episode.t_max=20";
+  const Outcome o = ffr("train --algo fixed-alpha --alpha 0.123456789 --base none --task r2a" + tiny + " --out " +
+                        (dir_ / "alpha").string());
+  ASSERT_EQ(o.status, 0) << o.output;
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(dir_ / "alpha" / "settings.json"));
+  EXPECT_EQ(j["settings"]["learn"]["alpha"], 0.123456789);
+  EXPECT_EQ(j["settings"]["learn"]["algo"], "fixed-alpha");
+  EXPECT_EQ(j["settings"]["learn"]["base"], "none");
+  EXPECT_EQ(j["settings"]["learn"]["steps"], 1);
+  EXPECT_EQ(j["settings"]["task"]["name"], "r2a");
+  EXPECT_EQ(j["settings"]["task"]["modules"], 6);
 }
 
 TEST_F(Cli, EvalPrintsAScriptedControllerBesideThePolicyOnTheSameEpisodes) {

@@ -44,7 +44,7 @@ CompareOptions options(const fs::path& dir, std::vector<EnvSettings> tasks) {
 TEST(Compare, MissingPoliciesAreAllNamed) {
   const fs::path dir = scratch("missing");
   CompareOptions o = options(dir, {small_task("r2t"), small_task("r2a")});
-  o.methods = {"appo", "ippo1"};
+  o.methods = {Algorithm::appo, Algorithm::ippo1};
   o.policies.seeds = {1, 2};
   try {
     run_compare(o, never, false);
@@ -57,18 +57,12 @@ TEST(Compare, MissingPoliciesAreAllNamed) {
   }
 }
 
-TEST(Compare, UnknownMethodIsAnError) {
-  CompareOptions o = options(scratch("unknown"), {small_task("r2t")});
-  o.methods = {"ppo9"};
-  EXPECT_THROW(run_compare(o, never, false), Error);
-}
-
 /// A one-iteration policy of `method` for seeds 1 and 2 under `dir`/policies, trained in `env`.
 void tiny_policies(const fs::path& dir, const EnvSettings& env, const std::string& method) {
   for (const std::uint64_t seed : {1, 2}) {
     RunSettings s;
     s.env = env;
-    s.learn.algo = method;
+    s.learn.algo = parse_name<Algorithm>("method", method);
     s.learn.worlds = 2;
     s.learn.env_threads = 1;
     const std::string run = policy_dir((dir / "policies").string(), method, env.task.name, seed);
@@ -84,7 +78,7 @@ TEST(Compare, PolicyRowsPoolEpisodesOverSeedsThenReuseEverything) {
   tiny_policies(dir, small_task("r2t"), "ippo1");
   tiny_policies(dir, small_task("r2t"), "appo");
   CompareOptions o = options(dir, {small_task("r2t")});
-  o.methods = {"ippo1", "appo"};
+  o.methods = {Algorithm::ippo1, Algorithm::appo};
   o.policies.seeds = {1, 2};
   o.test.episodes = 3;
   o.greedy = true;
@@ -142,7 +136,7 @@ TEST(Compare, PolicyTrainedInAnotherEnvironmentIsRefused) {
   EnvSettings bouncing = small_task("r2t");
   bouncing.world.restitution = 0.25;
   CompareOptions o = options(dir, {bouncing});
-  o.methods = {"ippo1"};
+  o.methods = {Algorithm::ippo1};
   o.policies.seeds = {1};
   try {
     run_compare(o, never, false);
@@ -155,7 +149,7 @@ TEST(Compare, PolicyTrainedInAnotherEnvironmentIsRefused) {
 TEST(Compare, MissingPoliciesAreTrainedWhenAsked) {
   const fs::path dir = scratch("train-missing");
   CompareOptions o = options(dir, {small_task("r2t")});
-  o.methods = {"ippo1"};
+  o.methods = {Algorithm::ippo1};
   o.policies.seeds = {1};
   o.policies.train_missing = true;
   o.policies.learn.worlds = 2;
@@ -173,7 +167,7 @@ TEST(Compare, PoliciesTrainedHereStartFromTheInitFolder) {
   tiny_policies(from, small_task("r2t"), "ippo1");
   const fs::path dir = scratch("init-from");
   CompareOptions o = options(dir, {small_task("r2t")});
-  o.methods = {"ippo1"};
+  o.methods = {Algorithm::ippo1};
   o.policies.train_missing = true;
   o.policies.init_from = (from / "policies").string();
   o.policies.learn.worlds = 2;

@@ -38,7 +38,7 @@ class Scripted {
                     double collision_speed = 0.5) {
     EnvSettings s;
     s.task.jitter = 0.0;
-    s.episode.termination = "fixed";
+    s.episode.termination = TerminationMode::fixed;
     s.episode.fixed_steps = 10000;
     s.episode.t_max = 10000;
     s.conflicts.collision_speed = collision_speed;

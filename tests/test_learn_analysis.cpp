@@ -136,7 +136,7 @@ const std::atomic<bool> never{false};
 /// under `policies`; returns its run folder.
 std::string tiny_policy(const fs::path& policies, const std::string& method) {
   RunSettings s = tiny_run();
-  s.learn.algo = method;
+  s.learn.algo = parse_name<Algorithm>("method", method);
   const std::string run = policy_dir(policies.string(), method, "r2t", 1);
   fs::create_directories(run);
   Trainer t(s, 1, run);
@@ -451,7 +451,7 @@ fs::path tiny_policies(const std::string& name) {
 PolicySource tiny_source(const fs::path& policies) {
   PolicySource source;
   source.policies = policies.string();
-  source.method = "ippo1";
+  source.method = Algorithm::ippo1;
   return source;
 }
 
@@ -555,7 +555,7 @@ TEST(Scale, OtherModuleCountsAndMidEpisodeChangesWithThePlannerReplanning) {
   ScaleOptions o;
   o.env = tiny_run().env;
   o.policy = tiny_source(policies);
-  o.policy.method = "appo";
+  o.policy.method = Algorithm::appo;
   o.modules = {7, 8};
   o.remove = 1;
   o.add = 2;

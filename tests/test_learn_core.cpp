@@ -171,10 +171,10 @@ SampleBatch constructed_batch(int samples, int obs) {
 
 /// APPO's alpha after `iterations` updates on `batch`, each with the stored log-probs of
 /// the actor as it then is (so the batch is always the behaviour policy's own).
-torch::Tensor alpha_after_update(const std::string& estimator, SampleBatch batch, int modules = 2,
+torch::Tensor alpha_after_update(MetaEstimator estimator, SampleBatch batch, int modules = 2,
                                  int iterations = 1, double meta_lr = LearnSettings{}.meta_lr) {
   LearnSettings s;
-  s.algo = "appo";
+  s.algo = Algorithm::appo;
   s.meta_estimator = estimator;
   s.meta_lr = meta_lr;
   s.hidden = 16;
@@ -197,7 +197,7 @@ torch::Tensor alpha_after_update(const std::string& estimator, SampleBatch batch
 }
 
 TEST(MetaStep, ExactEstimatorRaisesAlphaWhereItHelpsTheGlobalObjective) {
-  const torch::Tensor alpha = alpha_after_update("exact", constructed_batch(512, 6));
+  const torch::Tensor alpha = alpha_after_update(MetaEstimator::exact, constructed_batch(512, 6));
   EXPECT_GT(alpha[0].item<double>(), 0.0);
   EXPECT_LT(alpha[1].item<double>(), 0.0);
 }
@@ -206,7 +206,7 @@ TEST(MetaStep, DrivesAlphaPastHalfWhereHelpingPaysAndBelowMinusHalfWhereItHurts)
   // Module 0's neighbours gain exactly what the population gains (A^MF = A^G): helping
   // them is what raises J_G. Module 1's neighbours gain what the population loses. The
   // default estimator (auto: per-sample for APPO) must settle both within 40 iterations.
-  const torch::Tensor alpha = alpha_after_update("auto", constructed_batch(512, 6), 2, 40, 0.05);
+  const torch::Tensor alpha = alpha_after_update(MetaEstimator::automatic, constructed_batch(512, 6), 2, 40, 0.05);
   EXPECT_GT(alpha[0].item<double>(), 0.5);
   EXPECT_LT(alpha[1].item<double>(), -0.5);
 }
@@ -215,7 +215,7 @@ TEST(MetaStep, MeanWeightIsTheNewObjectivesGradientDottedWithTheOldScore) {
   // One minibatch of the whole batch: the mean of the per-sample weights s_t must be
   // <-grad L_new(theta_{k+1}), grad mean log pi_old>, here computed by plain autograd.
   LearnSettings s;
-  s.algo = "appo";
+  s.algo = Algorithm::appo;
   s.hidden = 16;
   s.epochs = 1;
   s.meta_epochs = 1;
@@ -259,8 +259,8 @@ TEST(MetaStep, EstimatorsAgreeInSignWithHomogeneousAlpha) {
     SampleBatch b = constructed_batch(512, 6);
     b.modules = torch::zeros({b.size()}, torch::kLong);
     b.advantages[1] = torch::full({b.size()}, level);
-    exact.push_back(alpha_after_update("exact", b, 1)[0].item<double>());
-    copo.push_back(alpha_after_update("copo", b, 1)[0].item<double>());
+    exact.push_back(alpha_after_update(MetaEstimator::exact, b, 1)[0].item<double>());
+    copo.push_back(alpha_after_update(MetaEstimator::copo, b, 1)[0].item<double>());
   }
   for (int k = 0; k < 2; ++k) {
     EXPECT_NE(exact[k], 0.0);

@@ -18,7 +18,7 @@ using namespace ffr;
 
 LearnSettings algo(const std::string& name, double alpha = 0) {
   LearnSettings s;
-  s.algo = name;
+  s.algo = parse_name<Algorithm>("algo", name);
   s.alpha = alpha;
   return s;
 }
@@ -175,24 +175,41 @@ TEST(LearnSettings, RetiredHorizonIsAcceptedAndDropped) {
 }
 
 TEST(LearnSettings, NamedChoicesParseOnceAndUnknownNamesAreRefusedByName) {
-  EXPECT_EQ(parse_algorithm("fixed-alpha"), Algorithm::fixed_alpha);
-  EXPECT_EQ(parse_algorithm("mfppo"), Algorithm::mfppo);
-  EXPECT_EQ(parse_meta_estimator("auto"), MetaEstimator::automatic);
-  EXPECT_EQ(parse_meta_estimator("exact"), MetaEstimator::exact);
-  const auto message = [](const auto& parse) {
+  EXPECT_EQ(value_named<Algorithm>("fixed-alpha"), Algorithm::fixed_alpha);
+  EXPECT_EQ(value_named<Algorithm>("mfppo"), Algorithm::mfppo);
+  EXPECT_EQ(value_named<Algorithm>("APPO"), std::nullopt) << "names are case-sensitive";
+  EXPECT_EQ(value_named<MetaEstimator>("auto"), MetaEstimator::automatic);
+  EXPECT_EQ(name_of(MetaEstimator::exact), "exact");
+  EXPECT_EQ(name_choices<BaseController>(), "none or greedy");
+  for (const Algorithm a : {Algorithm::appo, Algorithm::ippo1, Algorithm::ippo2, Algorithm::mfppo, Algorithm::copo,
+                            Algorithm::fixed_alpha}) {
+    EXPECT_EQ(value_named<Algorithm>(name_of(a)), a) << name_of(a);
+  }
+  // Settings are written by name and read back.
+  LearnSettings s;
+  s.algo = Algorithm::fixed_alpha;
+  s.meta_estimator = MetaEstimator::copo;
+  const nlohmann::json written = run_settings_to_json({EnvSettings{}, s});
+  EXPECT_EQ(written["learn"]["algo"], "fixed-alpha");
+  EXPECT_EQ(written["learn"]["meta_estimator"], "copo");
+  EXPECT_EQ(written["learn"]["base"], "greedy");
+  const LearnSettings read = run_settings_from_json(written).learn;
+  EXPECT_EQ(read.algo, Algorithm::fixed_alpha);
+  EXPECT_EQ(read.meta_estimator, MetaEstimator::copo);
+  const auto message = [&](const std::string& key, const nlohmann::json& value) {
+    nlohmann::json j = written;
+    j["learn"][key] = value;
     try {
-      parse();
+      run_settings_from_json(j);
     } catch (const Error& e) {
       return std::string(e.what());
     }
     return std::string("no error");
   };
-  EXPECT_NE(message([] { parse_algorithm("APPO"); }).find("unknown algorithm 'APPO'"), std::string::npos);
-  EXPECT_NE(message([] { parse_meta_estimator("exakt"); }).find("learn.meta_estimator"), std::string::npos);
-  LearnSettings s;
-  s.algo = "ppo";
-  EXPECT_NE(message([&] { validate(s); }).find("'ppo'"), std::string::npos);
-  EXPECT_NE(message([&] { make_method(s, 2); }).find("'ppo'"), std::string::npos);
+  EXPECT_EQ(message("algo", "APPO"),
+            "setting 'learn.algo' = 'APPO' is unknown: use appo, ippo1, ippo2, mfppo, copo or fixed-alpha");
+  EXPECT_EQ(message("meta_estimator", "exakt"), "setting 'learn.meta_estimator' = 'exakt' is unknown: use auto, copo or exact");
+  EXPECT_EQ(message("algo", 2), "setting 'learn.algo' must be one of appo, ippo1, ippo2, mfppo, copo or fixed-alpha, got 2");
 }
 
 }  // namespace

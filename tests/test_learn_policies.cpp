@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <string>
 
-#include "analysis/rollout.hpp"
+#include "analysis/rollout_output.hpp"
 #include "env/observation.hpp"
 #include "learn/policy.hpp"
 #include "learn/trainer.hpp"
@@ -35,8 +35,8 @@ TEST_P(ShippedPolicy, LoadsAndReachesItsCongruence) {
   PolicyController policy(dir, true, observation_size(s.observation));
   EXPECT_EQ(policy.settings().env.task.name, shipped.task);
   EXPECT_EQ(policy.info().modules, shipped.modules);
-  EXPECT_EQ(policy.settings().learn.algo, "appo");
-  EXPECT_EQ(policy.settings().learn.base, "greedy") << "the controller study's recipe";
+  EXPECT_EQ(policy.settings().learn.algo, Algorithm::appo);
+  EXPECT_EQ(policy.settings().learn.base, BaseController::greedy) << "the controller study's recipe";
   auto task = std::make_shared<const Task>(make_task(s.task, s.world.radius));
   const RolloutResult r = run_rollout(task, s, policy, {.episodes = 5, .seed = 11, .record = false}, false);
   EXPECT_GE(r.summary.congruence.mean, shipped.congruence_floor);

@@ -34,7 +34,7 @@ fs::path scratch(const std::string& name) { return test::scratch_dir("residual",
 RunSettings tiny(const std::string& algo, const std::string& base, int modules) {
   RunSettings s = test::tiny_training(algo);
   s.env.task.modules = modules;
-  s.learn.base = base;
+  s.learn.base = parse_name<BaseController>("base", base);
   return s;
 }
 
@@ -121,7 +121,7 @@ TEST(Residual, TheResidualStdIsASettingOfItsOwn) {
   const torch::Tensor log_std = t.learner().actor()->log_std();
   EXPECT_FLOAT_EQ(log_std[0].item<float>(), -2.0f);
   EXPECT_FLOAT_EQ(log_std[2].item<float>(), -3.0f);
-  s.learn.base = "none";
+  s.learn.base = BaseController::none;
   Trainer plain(s, 1, scratch("std_none").string());
   EXPECT_FLOAT_EQ(plain.learner().actor()->log_std()[0].item<float>(), static_cast<float>(s.learn.log_std_init));
 }
@@ -222,15 +222,20 @@ TEST(Residual, ACheckpointWrittenBeforeResidualControlActsAlone) {
   info.rng_state = rng.str();
   write_checkpoint((dir / "checkpoint.pt").string(), info, t.learner());
   PolicyController old(dir.string(), true, 0);
-  EXPECT_EQ(old.settings().learn.base, "none") << "not today's default, " << LearnSettings{}.base;
+  EXPECT_EQ(old.settings().learn.base, BaseController::none) << "not today's default, " << name_of(LearnSettings{}.base);
   fs::remove_all(dir);
 }
 
 TEST(Residual, UnknownBaseAndWarmStartOnAResidualAreRefused) {
   RunSettings s = tiny("appo", "greedy", 6);
-  s.learn.base = "planner";
-  EXPECT_THROW(validate(s.learn), Error);
-  s.learn.base = "greedy";
+  nlohmann::json j = run_settings_to_json(s);
+  j["learn"]["base"] = "planner";
+  try {
+    run_settings_from_json(j);
+    ADD_FAILURE() << "an unknown base accepted";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("setting 'learn.base' = 'planner' is unknown: use none or greedy"));
+  }
   s.learn.warm_start = "demos.h5";
   try {
     validate(s.learn);

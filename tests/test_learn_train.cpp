@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "analysis/rollout.hpp"
+#include "analysis/rollout_output.hpp"
 #include "core/error.hpp"
 #include "env/observation.hpp"
 #include "learn/policy.hpp"
@@ -178,11 +178,11 @@ double sampled_congruence(const std::string& policy_dir, const RunSettings& s) {
 
 TEST(Training, ShortTrainingImprovesCongruence) {
   RunSettings s;
-  s.learn.base = "none";  // from scratch, without a conflict cost: the paper's learner
+  s.learn.base = BaseController::none;  // from scratch, without a conflict cost: the paper's learner
   s.env.reward.c_c = 0;
   s.env.task.modules = 6;
   s.env.episode.t_max = 60;
-  s.learn.algo = "appo";
+  s.learn.algo = Algorithm::appo;
   s.learn.worlds = 8;
   s.learn.env_threads = 2;
   s.learn.steps = 300'000;

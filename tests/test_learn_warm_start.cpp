@@ -4,7 +4,7 @@
 
 #include <filesystem>
 
-#include "analysis/rollout.hpp"
+#include "analysis/rollout_output.hpp"
 #include "analysis/warm_start.hpp"
 #include "core/error.hpp"
 #include "env/observation.hpp"
@@ -21,7 +21,7 @@ fs::path scratch(const std::string& name) { return test::scratch_dir("warm", nam
 
 RunSettings small() {
   RunSettings s;
-  s.learn.base = "none";  // cloning fits absolute actions
+  s.learn.base = BaseController::none;  // cloning fits absolute actions
   s.env.task.modules = 6;
   s.env.episode.t_max = 60;
   s.learn.worlds = 2;

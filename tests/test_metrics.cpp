@@ -185,7 +185,7 @@ TEST(CompleteModules, NeedsPositionAndExactLinks) {
 
 TEST(AverageTime, StartEqualsTargetCompletesAtStepZero) {
   EnvSettings s;
-  s.episode.termination = "global";
+  s.episode.termination = TerminationMode::global;
   const Configuration rect = make_builtin_shape("rectangle", 12);
   auto task = std::make_shared<Task>(make_task("r2r", rect, rect, true));
   Env env(task, s);
@@ -223,7 +223,7 @@ TEST(AverageTime, GreedyEpisodeMatchesRecordedFrames) {
   for (const char* name : {"r2t", "r2a"}) {
     EnvSettings s;
     s.task.name = name;
-    s.episode.termination = "global";
+    s.episode.termination = TerminationMode::global;
     auto task = std::make_shared<Task>(make_task(s.task, s.world.radius));
     Env env(task, s);
     EpisodeRecord record;

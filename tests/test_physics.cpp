@@ -30,7 +30,7 @@ Configuration config(std::vector<Vec2> positions, std::vector<int> parents) {
 
 EnvSettings long_run_settings() {
   EnvSettings s;
-  s.episode.termination = "fixed";
+  s.episode.termination = TerminationMode::fixed;
   s.episode.fixed_steps = 500;  // restart from the (dense) start shape every 500 steps
   s.episode.t_max = 500;
   return s;

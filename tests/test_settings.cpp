@@ -92,7 +92,7 @@ TEST(Settings, NonDefaultValuesRoundTrip) {
   s.task.start = "rectangle";
   s.task.center_target = false;
   s.reward.c_t = -0.5;
-  s.episode.termination = "fixed";
+  s.episode.termination = TerminationMode::fixed;
   json j;
   to_json(j, s);
   const EnvSettings back = from(j);
@@ -103,7 +103,7 @@ TEST(Settings, NonDefaultValuesRoundTrip) {
   EXPECT_EQ(back.task.start, "rectangle");
   EXPECT_FALSE(back.task.center_target);
   EXPECT_EQ(back.reward.c_t, -0.5);
-  EXPECT_EQ(back.episode.termination, "fixed");
+  EXPECT_EQ(back.episode.termination, TerminationMode::fixed);
 }
 
 TEST(Settings, PartialDocumentKeepsOtherDefaults) {
@@ -153,13 +153,18 @@ TEST(Settings, OutOfRangeValuesNameTheSetting) {
   check([](EnvSettings& s) { s.reward.c_p = std::numeric_limits<double>::infinity(); }, "reward.c_p");
   check([](EnvSettings& s) { s.episode.t_max = 0; }, "episode.t_max");
   check([](EnvSettings& s) { s.episode.tau = 0; }, "episode.tau");
-  check([](EnvSettings& s) { s.episode.termination = "sometimes"; }, "episode.termination");
+  try {
+    load_env_settings("", {"episode.termination=sometimes"});
+    ADD_FAILURE() << "an unknown termination accepted";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "setting 'episode.termination' = 'sometimes' is unknown: use distributed, global or fixed");
+  }
   // Boundary values that are allowed.
   EnvSettings ok;
   ok.faults.message_loss = 0.0;
   ok.faults.dead_motor_module = 11;
   ok.observation.neighbours = 0;
-  ok.episode.termination = "global";
+  ok.episode.termination = TerminationMode::global;
   EXPECT_NO_THROW(validate(ok));
 }
 

@@ -238,7 +238,7 @@ TEST(DistributedTermination, NearTotalLossPreventsTermination) {
 
 // ---- The modes at the environment level ----
 
-EnvSettings mode_settings(const std::string& termination) {
+EnvSettings mode_settings(TerminationMode termination) {
   EnvSettings s;
   s.episode.termination = termination;
   return s;
@@ -269,7 +269,7 @@ TEST(EnvTermination, DistributedOnAStartThatIsTheTarget) {
   const auto task = in_place_task("rectangle");
   const int depth = max_depth(task->start.parents);
   ASSERT_GE(depth, 2);
-  Env env(task, mode_settings("distributed"));
+  Env env(task, mode_settings(TerminationMode::distributed));
   env.reset(4);
   const std::vector<float> idle(3 * env.size(), 0.0f);
   for (int t = 1; t <= depth; ++t) {
@@ -288,7 +288,7 @@ TEST(EnvTermination, DistributedOnAStartThatIsTheTarget) {
 TEST(EnvTermination, MessageLossDelaysTheEpisodeDeterministically) {
   const auto task = in_place_task("rectangle");
   const int lossless = 2 * max_depth(task->start.parents) + 1;
-  EnvSettings s = mode_settings("distributed");
+  EnvSettings s = mode_settings(TerminationMode::distributed);
   s.faults.message_loss = 0.5;
   s.episode.t_max = 3000;
   Env env(task, s);
@@ -307,7 +307,7 @@ TEST(EnvTermination, MessageLossDelaysTheEpisodeDeterministically) {
 
 TEST(EnvTermination, DistributedHandlesTheLoopOfPhi) {
   const auto task = in_place_task("phi");
-  Env env(task, mode_settings("distributed"));
+  Env env(task, mode_settings(TerminationMode::distributed));
   env.reset(4);
   run_idle(env, 100);
   EXPECT_TRUE(env.done());
@@ -316,7 +316,7 @@ TEST(EnvTermination, DistributedHandlesTheLoopOfPhi) {
 }
 
 TEST(EnvTermination, GlobalEndsWhenAllModulesComplete) {
-  Env env(in_place_task("triangle"), mode_settings("global"));
+  Env env(in_place_task("triangle"), mode_settings(TerminationMode::global));
   env.reset(4);
   run_idle(env, 100);
   EXPECT_EQ(env.step_count(), 1);
@@ -327,7 +327,7 @@ TEST(EnvTermination, GlobalEndsWhenAllModulesComplete) {
 }
 
 TEST(EnvTermination, GlobalDoesNotEndWhileAModuleIsOff) {
-  EnvSettings s = mode_settings("global");
+  EnvSettings s = mode_settings(TerminationMode::global);
   s.episode.t_max = 30;
   const auto task = in_place_task("triangle");
   // A leaf (latched, nobody latched to it) lets go and drives away; the others idle.
@@ -350,7 +350,7 @@ TEST(EnvTermination, GlobalDoesNotEndWhileAModuleIsOff) {
 }
 
 TEST(EnvTermination, FixedEndsAtFixedSteps) {
-  EnvSettings s = mode_settings("fixed");
+  EnvSettings s = mode_settings(TerminationMode::fixed);
   s.episode.fixed_steps = 7;
   Env env(in_place_task("arrow"), s);
   env.reset(4);
@@ -366,7 +366,7 @@ TEST(EnvTermination, FixedEndsAtFixedSteps) {
 }
 
 TEST(EnvTermination, TMaxTruncates) {
-  EnvSettings s = mode_settings("fixed");
+  EnvSettings s = mode_settings(TerminationMode::fixed);
   s.episode.fixed_steps = 50;
   s.episode.t_max = 12;
   Env env(in_place_task("arrow"), s);
@@ -391,7 +391,7 @@ TEST(EnvTermination, TMaxTruncates) {
 
 TEST(EnvTermination, DistributedTruncatedWhenTargetIsElsewhere) {
   // r2t with idle modules: nobody is at its target, so the protocol never ends it.
-  EnvSettings s = mode_settings("distributed");
+  EnvSettings s = mode_settings(TerminationMode::distributed);
   s.episode.t_max = 20;
   auto task = std::make_shared<Task>(make_task(s.task, s.world.radius));
   Env env(task, s);
@@ -404,7 +404,7 @@ TEST(EnvTermination, DistributedTruncatedWhenTargetIsElsewhere) {
 TEST(EnvTermination, TerminatedModulesHoldStill) {
   // Once a module has terminated its actions are ignored: it neither moves nor lets go.
   const auto task = in_place_task("rectangle");
-  Env env(task, mode_settings("distributed"));
+  Env env(task, mode_settings(TerminationMode::distributed));
   env.reset(4);
   const int n = env.size();
   const std::vector<float> idle(3 * n, 0.0f);

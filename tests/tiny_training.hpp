@@ -13,8 +13,8 @@ inline RunSettings tiny_training(const std::string& algo) {
   s.env.task.name = "r2t";
   s.env.task.modules = 6;
   s.env.episode.t_max = 40;
-  s.learn.algo = algo;
-  s.learn.base = "none";
+  s.learn.algo = parse_name<Algorithm>("algo", algo);
+  s.learn.base = BaseController::none;
   s.learn.worlds = 2;
   s.learn.env_threads = 1;
   s.learn.hidden = 16;

@@ -6,18 +6,27 @@
 #include <filesystem>
 #include <sstream>
 
+#include "analysis/csv_fields.hpp"
 #include "core/error.hpp"
 #include "core/file_io.hpp"
+#include "core/text.hpp"
 
 namespace ffr {
 namespace {
 
 namespace fs = std::filesystem;
 
+/// The manifest's list of methods.
+std::vector<std::string> method_names(const std::vector<Algorithm>& methods) {
+  std::vector<std::string> names;
+  for (const Algorithm method : methods) names.push_back(name_of(method));
+  return names;
+}
+
 /// The final-iteration statistic that says how much a method coordinates, or "" for none.
-std::string coordination_stat(const std::string& method) {
-  if (method == "appo") return "alpha_abs_mean";
-  if (method == "copo") return "lcf_mean";
+std::string coordination_stat(Algorithm method) {
+  if (method == Algorithm::appo) return "alpha_abs_mean";
+  if (method == Algorithm::copo) return "lcf_mean";
   return "";
 }
 
@@ -78,7 +87,7 @@ nlohmann::json row_json(const CompareRow& r) {
 CompareResult run_compare(const CompareOptions& o, const std::atomic<bool>& stop, bool show_progress) {
   if (o.tasks.empty()) throw Error("the comparison needs at least one task");
   if (o.policies.seeds.empty() && !o.methods.empty()) throw Error("the comparison needs at least one policy seed");
-  const auto source = [&](const std::string& method, std::vector<std::uint64_t> seeds) {
+  const auto source = [&](Algorithm method, std::vector<std::uint64_t> seeds) {
     PolicySource s = o.policies;
     s.method = method;
     s.seeds = std::move(seeds);
@@ -86,7 +95,7 @@ CompareResult run_compare(const CompareOptions& o, const std::atomic<bool>& stop
   };
   std::vector<std::string> missing;
   for (const EnvSettings& env : o.tasks) {
-    for (const std::string& method : o.methods) {
+    for (const Algorithm method : o.methods) {
       RunSettings check{env, o.policies.learn};
       check.learn.algo = method;
       validate(check.learn);
@@ -94,20 +103,18 @@ CompareResult run_compare(const CompareOptions& o, const std::atomic<bool>& stop
     }
   }
   if (!missing.empty() && !o.policies.train_missing) {
-    std::string names;
-    for (const std::string& name : missing) names += (names.empty() ? "" : ", ") + name;
-    throw Error("no trained policy for " + names + " in " + o.policies.policies +
+    throw Error("no trained policy for " + joined(missing) + " in " + o.policies.policies +
                 " (train them with ffr train, or pass --train-missing)");
   }
   Experiment ex(o.out, "compare", o.invocation, stop, show_progress);
   // The policies of `method` with these seeds on task `env`, trained where missing and
   // evaluated; nullopt when stopped.
-  const auto policy_row = [&](const EnvSettings& env, const std::string& method,
+  const auto policy_row = [&](const EnvSettings& env, Algorithm method,
                               std::vector<std::uint64_t> seeds) -> std::optional<CompareRow> {
     const std::vector<std::string> dirs = ex.method_policies(source(method, std::move(seeds)), env);
     if (dirs.empty()) return std::nullopt;
     for (const std::string& dir : dirs) check_trained_in(dir, env);
-    return CompareRow{env.task.name, method, ex.evaluate_policies(dirs, env, o.test, "compare"),
+    return CompareRow{env.task.name, name_of(method), ex.evaluate_policies(dirs, env, o.test, "compare"),
                       mean_final(dirs, coordination_stat(method)), std::nullopt};
   };
   const auto greedy_row = [&](const EnvSettings& env) {
@@ -135,7 +142,7 @@ CompareResult run_compare(const CompareOptions& o, const std::atomic<bool>& stop
   if (!shared) return ended_early<CompareResult>(ex);
   CompareResult result;
   for (const EnvSettings& env : o.tasks) {
-    for (const std::string& method : o.methods) {
+    for (const Algorithm method : o.methods) {
       std::optional<CompareRow> row = policy_row(env, method, o.policies.seeds);
       if (!row) {
         result.work = ex.counts();
@@ -151,7 +158,7 @@ CompareResult run_compare(const CompareOptions& o, const std::atomic<bool>& stop
   for (const EnvSettings& env : o.tasks) tasks.push_back(env);
   const nlohmann::json details = {
       {"tasks", tasks},
-      {"methods", o.methods},
+      {"methods", method_names(o.methods)},
       {"policies", o.policies.policies},
       {"seeds", o.policies.seeds},
       {"learn", run_settings_to_json({o.tasks.front(), o.policies.learn}).at("learn")},
@@ -161,9 +168,7 @@ CompareResult run_compare(const CompareOptions& o, const std::atomic<bool>& stop
                                     : nlohmann::json()},
       {"rows", rows}};
   write_file_atomic((fs::path(o.out) / "table.md").string(), compare_markdown(result.rows));
-  result.plot = ex.write_results("table", compare_csv(result.rows), compare_plot(o, result.rows), details);
-  result.work = ex.counts();
-  result.complete = true;
+  ex.finish(result, "table", compare_csv(result.rows), compare_plot(o, result.rows), details);
   return result;
 }
 

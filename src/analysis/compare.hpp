@@ -15,7 +15,7 @@ namespace ffr {
 
 struct CompareOptions {
   std::vector<EnvSettings> tasks;    ///< each task's environment; a policy must have been trained in it
-  std::vector<std::string> methods;  ///< learning methods (learn.algo names); may be empty
+  std::vector<Algorithm> methods;    ///< learning methods; may be empty
   PolicySource policies;             ///< folder, seeds, --train-missing and learner; .method is set per method
   TestEpisodes test;                 ///< per policy seed, deterministic actions
   bool greedy = true;                ///< add the scripted greedy controller's row

@@ -2,12 +2,10 @@
 
 #include <algorithm>
 #include <cctype>
-#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <optional>
-#include <sstream>
 
 #include "analysis/planning_controller.hpp"
 #include "analysis/process_group.hpp"
@@ -15,9 +13,9 @@
 #include "plan/execution.hpp"
 #include "core/error.hpp"
 #include "core/file_io.hpp"
-#include "env/observation.hpp"
 #include "core/progress.hpp"
 #include "core/run_info.hpp"
+#include "core/text.hpp"
 #include "learn/checkpoint.hpp"
 #include "learn/policy.hpp"
 
@@ -25,16 +23,6 @@ namespace ffr {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::atomic<bool> signalled{false};
-extern "C" void on_signal(int) { signalled.store(true); }
-
-std::string checkpoint_file(const std::string& dir) { return (fs::path(dir) / "checkpoint.pt").string(); }
-
-CheckpointInfo read_info(const std::string& dir) {
-  torch::serialize::InputArchive archive;
-  return read_checkpoint(checkpoint_file(dir), archive);
-}
 
 nlohmann::json metrics_to_json(const std::vector<EpisodeMetrics>& episodes) {
   nlohmann::json all = nlohmann::json::array();
@@ -51,12 +39,6 @@ std::vector<EpisodeMetrics> metrics_from_json(const nlohmann::json& all) {
                         j.at("steps").get<int>(), j.at("terminated").get<bool>()});
   }
   return episodes;
-}
-
-std::string joined(const std::vector<std::string>& items) {
-  std::string all;
-  for (const std::string& item : items) all += (all.empty() ? "" : ", ") + item;
-  return all;
 }
 
 /// `name` with every character that is awkward in a file name replaced by '_'.
@@ -94,15 +76,6 @@ std::vector<EpisodeMetrics> play(std::shared_ptr<const Task> task, const EnvSett
   }
   if (progress) progress->finish(episodes);
   return metrics;
-}
-
-/// The run of learn.algo = `algo` with `base`'s settings, in policy_dir(runs, name, ...).
-RunRequest named_run(const RunSettings& base, const std::string& algo, const std::string& name,
-                     const std::string& runs, std::uint64_t seed) {
-  RunRequest run{policy_dir(runs, name, base.env.task.name, seed), base, seed};
-  run.settings.learn.algo = algo;
-  validate(run.settings.learn);
-  return run;
 }
 
 /// What in `out` is not an earlier result of `analysis` ("" when nothing is): another
@@ -184,10 +157,10 @@ AnalysisOutcome Experiment::unfinished() const {
 }
 
 bool Experiment::ensure_trained(const RunRequest& run) {
-  if (!fs::exists(checkpoint_file(run.dir))) {
+  if (!fs::exists(run_checkpoint(run.dir))) {
     return train(run.dir, run.seed, &run.settings);
   }
-  const CheckpointInfo info = read_info(run.dir);
+  const CheckpointInfo info = read_run_info(run.dir);
   // Read back through the settings reader, so that a run written before a setting existed
   // compares as having its default (which it had), and a retired setting is ignored.
   const nlohmann::json stored = run_settings_to_json(run_settings_from_json(info.settings));
@@ -195,9 +168,7 @@ bool Experiment::ensure_trained(const RunRequest& run) {
   if (info.seed != run.seed || stored != wanted) {
     std::vector<std::string> differences;
     if (info.seed != run.seed) differences.push_back("its seed is " + std::to_string(info.seed));
-    for (const nlohmann::json& change : nlohmann::json::diff(stored, wanted)) {
-      differences.push_back(change.at("path").get<std::string>());
-    }
+    if (stored != wanted) differences.push_back(settings_differences(stored, wanted));
     throw Error("run folder '" + run.dir + "' holds a run with other settings (" + joined(differences) +
                 "); delete it or write the analysis into another folder");
   }
@@ -222,21 +193,21 @@ std::vector<std::string> Experiment::method_policies(const PolicySource& source,
     // A run to be trained starts from the folder of the same name in init_from.
     std::vector<std::string> absent;
     for (const std::string& name : missing) {
-      if (!fs::exists(checkpoint_file((fs::path(source.init_from) / name).string()))) absent.push_back(name);
+      if (!fs::exists(run_checkpoint((fs::path(source.init_from) / name).string()))) absent.push_back(name);
     }
     if (!absent.empty()) throw Error("no run to start from for " + joined(absent) + " in " + source.init_from);
   }
   std::vector<std::string> dirs;
   for (const std::uint64_t seed : source.seeds) {
     if (stopped()) return {};
-    const std::string dir = dirs.emplace_back(policy_dir(source.policies, source.method, env.task.name, seed));
+    const std::string dir = dirs.emplace_back(policy_dir(source.policies, name_of(source.method), env.task.name, seed));
     bool finished = true;
-    if (!fs::exists(checkpoint_file(dir))) {
+    if (!fs::exists(run_checkpoint(dir))) {
       if (!source.init_from.empty()) {
-        settings.learn.init_from = policy_dir(source.init_from, source.method, env.task.name, seed);
+        settings.learn.init_from = policy_dir(source.init_from, name_of(source.method), env.task.name, seed);
       }
       finished = train(dir, seed, &settings);
-    } else if (const CheckpointInfo info = read_info(dir);
+    } else if (const CheckpointInfo info = read_run_info(dir);
                source.train_missing && info.agent_steps < run_settings_from_json(info.settings).learn.steps) {
       finished = train(dir, seed, nullptr);
     } else {
@@ -248,9 +219,9 @@ std::vector<std::string> Experiment::method_policies(const PolicySource& source,
 }
 
 void Experiment::use_policy(const std::string& dir) {
-  if (!fs::exists(checkpoint_file(dir))) throw Error("no trained policy in " + dir + " (no checkpoint.pt)");
+  if (!fs::exists(run_checkpoint(dir))) throw Error("no trained policy in " + dir + " (no checkpoint.pt)");
   ++counts_.reused;
-  record_run(dir, read_info(dir).seed, "used as it is");
+  record_run(dir, read_run_info(dir).seed, "used as it is");
 }
 
 nlohmann::json Experiment::cached(const std::string& file, const nlohmann::json& key,
@@ -348,8 +319,8 @@ std::string Experiment::reference_file(const std::string& name, const Task& task
   return (fs::path(out_) / "evaluations" / (file_stem(stem) + ".json")).string();
 }
 
-PlotStatus Experiment::write_results(const std::string& name, const std::string& csv, const PlotSpec& plot,
-                                     nlohmann::json details) const {
+void Experiment::finish(AnalysisOutcome& outcome, const std::string& name, const std::string& csv, const PlotSpec& plot,
+                        nlohmann::json details) const {
   const std::string stem = (fs::path(out_) / name).string();
   write_file_atomic(stem + ".csv", csv);
   const PlotStatus status = write_plot(plot, stem);
@@ -365,7 +336,9 @@ PlotStatus Experiment::write_results(const std::string& name, const std::string&
   details["versions"] = versions_json();
   details["created"] = utc_timestamp();
   write_json_atomic((fs::path(out_) / "manifest.json").string(), details);
-  return status;
+  outcome.plot = status;
+  outcome.work = counts_;
+  outcome.complete = true;
 }
 
 void Experiment::note(const std::string& line) const {
@@ -388,127 +361,6 @@ bool Experiment::train(const std::string& dir, std::uint64_t seed, const RunSett
 
 void Experiment::record_run(const std::string& dir, std::uint64_t seed, const std::string& status) {
   runs_.push_back({{"dir", dir}, {"seed", seed}, {"status", status}});
-}
-
-std::string policy_dir(const std::string& policies, const std::string& method, const std::string& task,
-                       std::uint64_t seed) {
-  return (fs::path(policies) / (method + "-" + task + "-s" + std::to_string(seed))).string();
-}
-
-std::vector<std::string> missing_policies(const PolicySource& source, const EnvSettings& env) {
-  std::vector<std::string> missing;
-  for (const std::uint64_t seed : source.seeds) {
-    const fs::path dir = policy_dir(source.policies, source.method, env.task.name, seed);
-    if (!fs::exists(checkpoint_file(dir.string()))) missing.push_back(dir.filename().string());
-  }
-  return missing;
-}
-
-void check_trained_in(const std::string& dir, const EnvSettings& env) {
-  const nlohmann::json trained = run_settings_from_json(read_info(dir).settings).env;
-  const nlohmann::json wanted = env;
-  if (trained == wanted) return;
-  std::vector<std::string> differences;
-  for (const nlohmann::json& change : nlohmann::json::diff(trained, wanted)) {
-    differences.push_back(change.at("path").get<std::string>());
-  }
-  throw Error("policy '" + dir + "' was trained in another environment than the one asked for (" + joined(differences) +
-              " differ); give the settings it was trained with, or train it again");
-}
-
-std::unique_ptr<PolicyController> load_policy(const std::string& dir, const EnvSettings& env, bool any_module_count) {
-  auto policy = std::make_unique<PolicyController>(dir, true, observation_size(env.observation));
-  if (any_module_count) return policy;
-  const EnvSettings& trained = policy->settings().env;
-  const int trained_modules = policy->info().modules;
-  const int modules = make_task(env.task, env.world.radius).size();
-  if (trained_modules != modules) {
-    throw Error("policy '" + dir + "' was trained on task " + trained.task.name + " with " +
-                std::to_string(trained_modules) + " modules but task " + env.task.name + " has " +
-                std::to_string(modules) + " (a policy runs only with the number of modules it was trained for)");
-  }
-  return policy;
-}
-
-nlohmann::json policy_key(const PolicyController& policy) {
-  const CheckpointInfo& info = policy.info();
-  return {{"seed", info.seed}, {"iteration", info.iteration}, {"agent_steps", info.agent_steps}, {"settings", info.settings}};
-}
-
-std::string fixed_alpha_method(double alpha) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%g", alpha == 0.0 ? 0.0 : alpha);  // never "-0"
-  return std::string("fixed-alpha") + text;
-}
-
-RunRequest method_run(const RunSettings& base, const std::string& method, const std::string& runs, std::uint64_t seed) {
-  return named_run(base, method, method, runs, seed);
-}
-
-nlohmann::json final_metrics_row(const std::string& dir) {
-  const CheckpointInfo info = read_info(dir);
-  return info.history.empty() ? nlohmann::json::object() : info.history.back();
-}
-
-RunRequest fixed_alpha_run(const RunSettings& base, double alpha, const std::string& runs, std::uint64_t seed) {
-  RunSettings settings = base;
-  settings.learn.alpha = alpha;
-  return named_run(settings, "fixed-alpha", fixed_alpha_method(alpha), runs, seed);
-}
-
-const std::atomic<bool>& stop_on_signal() {
-  static const bool installed = [] {
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
-    return true;
-  }();
-  (void)installed;
-  return signalled;
-}
-
-void report_outcome(const AnalysisOutcome& outcome, const std::string& out, const std::string& name) {
-  if (outcome.worker) {
-    const ProcessGroup& group = ProcessGroup::world();
-    std::fprintf(stderr, "[rank %d/%d] share done; rank 0 writes the results into %s\n", group.rank(), group.size(),
-                 out.c_str());
-    return;
-  }
-  if (!outcome.complete) {
-    std::fprintf(stderr, "interrupted: finished runs and evaluations are kept in %s; rerun the same command to continue\n",
-                 out.c_str());
-    return;
-  }
-  const WorkCounts& w = outcome.work;
-  std::printf("runs: %d trained, %d resumed, %d reused · evaluations: %d computed, %d reused\n", w.trained, w.resumed,
-              w.reused, w.evaluated, w.evaluations_reused);
-  const std::string stem = (fs::path(out) / name).string();
-  if (outcome.plot == PlotStatus::gnuplot_failed) {
-    throw Error("gnuplot failed to draw " + stem + ".gp (its messages are above); " + stem +
-                ".csv and the manifest are written");
-  }
-  if (outcome.plot == PlotStatus::gnuplot_missing) {
-    std::fprintf(stderr, "ffr: warning: no figure: gnuplot is not on PATH (install gnuplot-nox, then run gnuplot %s.gp "
-                 "in %s)\n", name.c_str(), out.c_str());
-  }
-  std::printf("wrote %s.csv, %s.{gp%s}, %s\n", stem.c_str(), stem.c_str(),
-              outcome.plot == PlotStatus::written ? ",png,svg" : "",
-              (fs::path(out) / "manifest.json").string().c_str());
-}
-
-std::string csv_pair(const MeanSem& m) {
-  std::ostringstream out;
-  out << m.mean << ',' << m.sem;
-  return out.str();
-}
-
-std::string csv_seed_sem(double sem) {
-  std::ostringstream out;
-  if (!std::isnan(sem)) out << sem;
-  return out.str();
-}
-
-std::string csv_seed_sems(const MetricsSummary& s) {
-  return csv_seed_sem(s.congruence_seed_sem) + ',' + csv_seed_sem(s.conflict_rate_seed_sem);
 }
 
 }  // namespace ffr

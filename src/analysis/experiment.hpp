@@ -12,35 +12,16 @@
 #include <string>
 #include <vector>
 
+#include "analysis/outcome.hpp"
 #include "analysis/plot.hpp"
-#include "analysis/rollout.hpp"
+#include "analysis/run_folders.hpp"
 #include "core/output_folder.hpp"
+#include "env/rollout.hpp"
 #include "env/module_change.hpp"
 #include "learn/learn_settings.hpp"
 #include "plan/plan_settings.hpp"
 
 namespace ffr {
-
-class PolicyController;
-
-/// A training run an analysis owns: trained into `dir` with exactly these settings and seed.
-struct RunRequest {
-  std::string dir;
-  RunSettings settings;
-  std::uint64_t seed = 1;
-};
-
-/// Trained policies in the compare convention (policy_dir: `<policies>/<method>-<task>-s<seed>`).
-struct PolicySource {
-  std::string policies = "runs/curves";
-  std::string method = "appo";
-  std::vector<std::uint64_t> seeds = {1};
-  bool train_missing = false;  ///< train absent policies (and finish interrupted ones)
-  LearnSettings learn;         ///< their learner settings; learn.algo is set to `method`
-  /// When not empty, a policy trained here starts from the run policy_dir(init_from,
-  /// method, task, seed) (learn.init_from): a curriculum, say from a smaller N.
-  std::string init_from;
-};
 
 /// Test episodes of an evaluation: episode e uses episode_seed(seed, 0, e) (run_rollout).
 struct TestEpisodes {
@@ -68,23 +49,6 @@ struct PlannerEvaluation {
   double planning_cpu_seconds = 0;  ///< mean over the plans made
   double makespan = 0;              ///< mean over the plans made, after refinement (s)
   int solved = 0;                   ///< plans that reached the target
-};
-
-/// What an analysis did; a rerun of a finished analysis only reuses.
-struct WorkCounts {
-  int trained = 0;             ///< runs started from nothing
-  int resumed = 0;             ///< interrupted runs continued from their checkpoint
-  int reused = 0;              ///< finished runs and existing policies used as they are
-  int evaluated = 0;           ///< evaluations computed
-  int evaluations_reused = 0;  ///< evaluations read back from their files
-};
-
-/// What every analysis returns besides its numbers.
-struct AnalysisOutcome {
-  WorkCounts work;
-  PlotStatus plot = PlotStatus::written;
-  bool complete = false;  ///< false when stopped: finished work is kept, no results are written
-  bool worker = false;    ///< an MPI rank other than the root: its share is done, the root writes the results
 };
 
 /// The book-keeping of one analysis writing into one output folder.
@@ -152,11 +116,12 @@ class Experiment {
   /// cached in <out>/evaluations/<name>-<task>-n<modules>.json.
   MetricsSummary evaluate_controller(const std::string& name, const EnvSettings& env, const TestEpisodes& test);
 
-  /// Writes `<out>/<name>.csv`, then the figure `<out>/<name>.{gp,png,svg}`, then
-  /// `<out>/manifest.json`: `details` plus the invocation, the runs used, the work counts,
-  /// the figure's status, versions and time. Returns the figure's status.
-  PlotStatus write_results(const std::string& name, const std::string& csv, const PlotSpec& plot,
-                           nlohmann::json details) const;
+  /// The closing of every analysis: writes `<out>/<name>.csv`, then the figure
+  /// `<out>/<name>.{gp,png,svg}`, then `<out>/manifest.json` (`details` plus the invocation,
+  /// the runs used, the work counts, the figure's status, versions and time), and marks
+  /// `outcome` complete with the figure's status and the work counts.
+  void finish(AnalysisOutcome& outcome, const std::string& name, const std::string& csv, const PlotSpec& plot,
+              nlohmann::json details) const;
 
   /// A line on stderr saying what the analysis is doing (when showing progress).
   void note(const std::string& line) const;
@@ -191,58 +156,7 @@ Result ended_early(const Experiment& ex) {
   return result;
 }
 
-/// `<policies>/<method>-<task>-s<seed>`: where a method's policy for a task is looked for.
-std::string policy_dir(const std::string& policies, const std::string& method, const std::string& task,
-                       std::uint64_t seed);
-
-/// The folder names of the policies of `source` for the task of `env` that have no checkpoint.
-std::vector<std::string> missing_policies(const PolicySource& source, const EnvSettings& env);
-
-/// Throws Error, naming the settings that differ, when the policy in run folder `dir` was
-/// trained in another environment than `env` (after reading both back, so that settings
-/// added since the run count as their defaults).
-void check_trained_in(const std::string& dir, const EnvSettings& env);
-
-/// The policy in run folder `dir` for deterministic tests on `env`; throws Error when it
-/// does not fit: another observation size, or another number of modules unless
-/// `any_module_count`.
-std::unique_ptr<PolicyController> load_policy(const std::string& dir, const EnvSettings& env,
-                                              bool any_module_count = false);
-
 /// "remove4-at100", "add4-at100": a module change in file names and tables; "" for none.
 std::string change_label(const ModuleChange& change);
-
-/// What identifies a trained policy in a cache key: its run seed, iteration, agent-steps
-/// and training settings.
-nlohmann::json policy_key(const PolicyController& policy);
-
-/// `fixed-alpha<alpha>` with alpha at its shortest ("-1", "0.25"): the method part of a
-/// fixed-alpha run's folder name, so that the sweep's alpha = +1 and -1 runs serve the
-/// Schelling diagram too.
-std::string fixed_alpha_method(double alpha);
-/// The run of `method` (a learn.algo) with `base`'s settings and this seed, in policy_dir(runs, ...).
-RunRequest method_run(const RunSettings& base, const std::string& method, const std::string& runs, std::uint64_t seed);
-/// The last metrics row of the run in folder `dir` (its checkpoint's history); {} when empty.
-nlohmann::json final_metrics_row(const std::string& dir);
-/// The fixed-alpha run of `base` with this alpha and seed, in policy_dir(runs, ...).
-RunRequest fixed_alpha_run(const RunSettings& base, double alpha, const std::string& runs, std::uint64_t seed);
-
-/// A stop flag that SIGINT and SIGTERM set (the handlers are installed on the first call),
-/// so that an interrupted analysis checkpoints its training and can be rerun to continue.
-const std::atomic<bool>& stop_on_signal();
-
-/// Tells the user of a command where the results of analysis `name` are (or how to continue
-/// after an interruption) and warns when the figure was skipped for want of gnuplot; throws
-/// Error when gnuplot failed, after everything else was written.
-void report_outcome(const AnalysisOutcome& outcome, const std::string& out, const std::string& name);
-
-/// "mean,sem" of a MeanSem, as the analyses' CSV columns hold it.
-std::string csv_pair(const MeanSem& m);
-
-/// A seed SEM as a CSV field: empty where it is NaN (nothing pooled over seeds).
-std::string csv_seed_sem(double sem);
-
-/// "MC_seed_sem,CR_seed_sem" of a summary, both empty where it pools no trained seeds.
-std::string csv_seed_sems(const MetricsSummary& s);
 
 }  // namespace ffr

@@ -3,6 +3,7 @@
 #include <sstream>
 #include <utility>
 
+#include "analysis/csv_fields.hpp"
 #include "core/error.hpp"
 
 namespace ffr {
@@ -23,19 +24,19 @@ void check_module_counts(const GeneralizeOptions& o) {
 
 PlotSpec generalize_plot(const GeneralizeOptions& o, const GeneralizeResult& r) {
   PlotSpec plot;
-  plot.title = o.policy.method + " trained on " + o.train.task.name + ", tested on other tasks (" +
+  plot.title = name_of(o.policy.method) + " trained on " + o.train.task.name + ", tested on other tasks (" +
                count_of(o.policy.seeds.size(), "seed") + " × " +
                count_of(static_cast<std::size_t>(o.test.episodes), "episode") + ")";
   plot.y_from_zero = true;
   plot.x_label = "test task";
   plot.y_label = "MC: shape congruence (%) · CR: conflict rate (% of modules)";
   // Policy bars in the MC and CR colours of the other figures, the planner's in lighter ones.
-  PlotSeries mc{o.policy.method + " MC", SeriesStyle::bars, {}, {}, {}, {}, 0};
-  PlotSeries cr{o.policy.method + " CR", SeriesStyle::bars, {}, {}, {}, {}, 1};
+  PlotSeries mc{name_of(o.policy.method) + " MC", SeriesStyle::bars, {}, {}, {}, {}, 0};
+  PlotSeries cr{name_of(o.policy.method) + " CR", SeriesStyle::bars, {}, {}, {}, {}, 1};
   PlotSeries planner_mc{"planner MC", SeriesStyle::bars, {}, {}, {}, {}, 5};
   PlotSeries planner_cr{"planner CR", SeriesStyle::bars, {}, {}, {}, {}, 4};
   for (const GeneralizeRow& row : r.rows) {
-    const bool planner = row.controller != o.policy.method;
+    const bool planner = row.planner;
     if (!planner) plot.categories.push_back(row.on_task ? row.task + " (trained on)" : row.task);
     const double x = static_cast<double>(plot.categories.size() - 1);
     PlotSeries& m = planner ? planner_mc : mc;
@@ -77,10 +78,12 @@ GeneralizeResult run_generalize(const GeneralizeOptions& o, const std::atomic<bo
       if (ex.stopped()) return false;
       const auto& [name, env] = tasks[t];
       ex.note("generalize: task " + std::to_string(t + 1) + "/" + std::to_string(tasks.size()) + " " + name);
-      result.rows.push_back({name, t == 0, o.policy.method, ex.evaluate_policies(policies, env, o.test, "on-" + name)});
+      result.rows.push_back(
+          {name, t == 0, name_of(o.policy.method), false, ex.evaluate_policies(policies, env, o.test, "on-" + name)});
       if (o.planner.enabled) {
         result.rows.push_back(
-            {name, t == 0, "planner:" + o.planner.settings.planner.name, ex.evaluate_planner(o.planner, env, o.test.seed).summary});
+            {name, t == 0, "planner:" + o.planner.settings.planner.name, true,
+             ex.evaluate_planner(o.planner, env, o.test.seed).summary});
       }
     }
     return true;
@@ -91,7 +94,7 @@ GeneralizeResult run_generalize(const GeneralizeOptions& o, const std::atomic<bo
   nlohmann::json tasks_json = nlohmann::json::array();
   for (const auto& [name, env] : tasks) tasks_json.push_back({{"task", name}, {"settings", env}});
   const nlohmann::json details = {
-      {"method", o.policy.method},
+      {"method", name_of(o.policy.method)},
       {"policies", policies},
       {"seeds", o.policy.seeds},
       {"train", {{"task", train_name}, {"settings", o.train}}},
@@ -99,10 +102,7 @@ GeneralizeResult run_generalize(const GeneralizeOptions& o, const std::atomic<bo
       {"test", {{"episodes", o.test.episodes}, {"seed", o.test.seed}, {"deterministic", true}}},
       {"planner", o.planner.enabled ? nlohmann::json{{"settings", o.planner.settings}, {"episodes", o.planner.episodes}}
                                     : nlohmann::json()}};
-  result.plot =
-      ex.write_results("generalize", generalize_csv(train_name, result.rows), generalize_plot(o, result), details);
-  result.work = ex.counts();
-  result.complete = true;
+  ex.finish(result, "generalize", generalize_csv(train_name, result.rows), generalize_plot(o, result), details);
   return result;
 }
 

@@ -24,6 +24,7 @@ struct GeneralizeRow {
   std::string task;        ///< the test task
   bool on_task = false;    ///< the training task itself
   std::string controller;  ///< the method, or "planner:<name>"
+  bool planner = false;    ///< the planner's row
   MetricsSummary summary;  ///< pooled over the policy seeds
 };
 

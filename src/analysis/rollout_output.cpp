@@ -1,4 +1,4 @@
-#include "analysis/rollout.hpp"
+#include "analysis/rollout_output.hpp"
 
 #include <cstdio>
 #include <sstream>

@@ -3,6 +3,7 @@
 #include <set>
 #include <sstream>
 
+#include "analysis/csv_fields.hpp"
 #include "core/error.hpp"
 
 namespace ffr {
@@ -54,7 +55,7 @@ std::string scenario_title(const ModuleChange& change) {
 
 PlotSpec scale_plot(const ScaleOptions& o, const ScaleResult& r) {
   PlotSpec plot;
-  plot.title = o.policy.method + " on " + o.env.task.name + ", trained at N = " + std::to_string(o.env.task.modules) +
+  plot.title = name_of(o.policy.method) + " on " + o.env.task.name + ", trained at N = " + std::to_string(o.env.task.modules) +
                " (" + count_of(o.policy.seeds.size(), "seed") + " × " +
                count_of(static_cast<std::size_t>(o.test.episodes), "episode") + ")";
   plot.y_from_zero = true;
@@ -65,12 +66,12 @@ PlotSpec scale_plot(const ScaleOptions& o, const ScaleResult& r) {
     const std::string name = scenario_name(all[s]);
     for (const bool planner : {false, true}) {
       if (planner && !o.planner.enabled) continue;
-      PlotSeries series{(planner ? "planner " + o.planner.settings.planner.name : o.policy.method) + scenario_title(all[s]),
+      PlotSeries series{(planner ? "planner " + o.planner.settings.planner.name : name_of(o.policy.method)) + scenario_title(all[s]),
                         planner ? SeriesStyle::points : SeriesStyle::band,
                         {}, {}, {}, {},
                         static_cast<int>(s)};  // a scenario's colour for both controllers
       for (const ScaleRow& row : r.rows) {
-        if (row.scenario != name || (row.controller != o.policy.method) != planner) continue;
+        if (row.scenario != name || row.planner != planner) continue;
         series.x.push_back(row.modules);
         series.y.push_back(row.summary.congruence.mean);
         series.y_err.push_back(row.summary.congruence.sem);
@@ -101,10 +102,10 @@ ScaleResult run_scale(const ScaleOptions& o, const std::atomic<bool>& stop, bool
         const std::string name = scenario_name(change);
         ex.note("scale: " + std::to_string(n) + " modules, " + name);
         const EpisodeVariant variant{true, change};
-        result.rows.push_back({n, name, o.policy.method,
+        result.rows.push_back({n, name, name_of(o.policy.method), false,
                                ex.evaluate_policies(policies, env, o.test, "n" + std::to_string(n) + "-" + name, variant)});
         if (o.planner.enabled) {
-          result.rows.push_back({n, name, planner_name, ex.evaluate_planner(o.planner, env, o.test.seed, variant).summary});
+          result.rows.push_back({n, name, planner_name, true, ex.evaluate_planner(o.planner, env, o.test.seed, variant).summary});
         }
       }
     }
@@ -114,7 +115,7 @@ ScaleResult run_scale(const ScaleOptions& o, const std::atomic<bool>& stop, bool
   result.work = ex.counts();
   if (!collected) return result;
   const nlohmann::json details = {
-      {"method", o.policy.method},
+      {"method", name_of(o.policy.method)},
       {"policies", policies},
       {"seeds", o.policy.seeds},
       {"settings", o.env},
@@ -125,9 +126,7 @@ ScaleResult run_scale(const ScaleOptions& o, const std::atomic<bool>& stop, bool
       {"test", {{"episodes", o.test.episodes}, {"seed", o.test.seed}, {"deterministic", true}}},
       {"planner", o.planner.enabled ? nlohmann::json{{"settings", o.planner.settings}, {"episodes", o.planner.episodes}}
                                     : nlohmann::json()}};
-  result.plot = ex.write_results("scale", scale_csv(result.rows), scale_plot(o, result), details);
-  result.work = ex.counts();
-  result.complete = true;
+  ex.finish(result, "scale", scale_csv(result.rows), scale_plot(o, result), details);
   return result;
 }
 

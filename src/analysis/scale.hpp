@@ -27,6 +27,7 @@ struct ScaleRow {
   int modules = 0;         ///< at the start of the episode
   std::string scenario;    ///< "steady", or change_label (e.g. "remove2-at100")
   std::string controller;  ///< the method, or "planner:<name>"
+  bool planner = false;    ///< the planner's row
   MetricsSummary summary;  ///< pooled over the policy seeds
 };
 

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <utility>
 
+#include "analysis/csv_fields.hpp"
 #include "analysis/planning_controller.hpp"
 #include "env/env.hpp"
 #include "plan/execution.hpp"
@@ -247,9 +248,7 @@ SchellingResult run_schelling(const SchellingOptions& o, const std::atomic<bool>
                                                   {"mean_return", result.planner->mean},
                                                   {"sem", result.planner->sem}}
                                  : nlohmann::json()}};
-  result.plot = ex.write_results("schelling", schelling_csv(result.rows), schelling_plot(o, result, task->size()), details);
-  result.work = ex.counts();
-  result.complete = true;
+  ex.finish(result, "schelling", schelling_csv(result.rows), schelling_plot(o, result, task->size()), details);
   return result;
 }
 

@@ -5,6 +5,7 @@
 #include <set>
 #include <sstream>
 
+#include "analysis/csv_fields.hpp"
 #include "core/error.hpp"
 
 namespace ffr {
@@ -74,7 +75,7 @@ SweepResult run_sweep_alpha(const SweepOptions& o, const std::atomic<bool>& stop
   const std::size_t total = grid + (o.learned ? o.seeds.size() : 0);
   // Run k: the grid alpha-major, then learned APPO seed by seed.
   const auto run_at = [&](std::size_t k) {
-    if (k >= grid) return method_run(o.base, "appo", runs, o.seeds[k - grid]);
+    if (k >= grid) return method_run(o.base, Algorithm::appo, runs, o.seeds[k - grid]);
     return fixed_alpha_run(o.base, o.alphas[k / o.seeds.size()], runs, o.seeds[k % o.seeds.size()]);
   };
   // Trains (or reuses, or resumes) run k and evaluates it; nullopt when stopped.
@@ -140,9 +141,7 @@ SweepResult run_sweep_alpha(const SweepOptions& o, const std::atomic<bool>& stop
       {"references", references},
       {"planner", o.planner.enabled ? nlohmann::json{{"settings", o.planner.settings}, {"episodes", o.planner.episodes}}
                                     : nlohmann::json()}};
-  result.plot = ex.write_results("sweep", sweep_csv(result), sweep_plot(o, result, modules), details);
-  result.work = ex.counts();
-  result.complete = true;
+  ex.finish(result, "sweep", sweep_csv(result), sweep_plot(o, result, modules), details);
   return result;
 }
 

@@ -5,6 +5,7 @@
 #include <set>
 #include <sstream>
 
+#include "analysis/csv_fields.hpp"
 #include "core/error.hpp"
 
 namespace ffr {
@@ -21,7 +22,7 @@ void check_steps(const std::vector<int>& steps) {
 
 /// The task's settings with the episode ended after exactly `steps` control steps.
 EnvSettings fixed_termination(EnvSettings env, int steps) {
-  env.episode.termination = "fixed";
+  env.episode.termination = TerminationMode::fixed;
   env.episode.fixed_steps = steps;
   env.episode.t_max = std::max(env.episode.t_max, steps);
   return env;
@@ -29,7 +30,7 @@ EnvSettings fixed_termination(EnvSettings env, int steps) {
 
 PlotSpec termination_plot(const TerminationOptions& o, const TerminationResult& r) {
   PlotSpec plot;
-  plot.title = o.policy.method + " on " + o.env.task.name + ": MC against the termination step (" +
+  plot.title = name_of(o.policy.method) + " on " + o.env.task.name + ": MC against the termination step (" +
                count_of(o.policy.seeds.size(), "seed") + " × " +
                count_of(static_cast<std::size_t>(o.test.episodes), "episode") + ")";
   plot.y_from_zero = true;
@@ -37,8 +38,8 @@ PlotSpec termination_plot(const TerminationOptions& o, const TerminationResult& 
   std::snprintf(unit, sizeof unit, "episode length (control steps of %g s)", o.env.world.dt);
   plot.x_label = unit;
   plot.y_label = "MC: shape congruence (%)";
-  PlotSeries fixed{o.policy.method + ", fixed termination step", SeriesStyle::band, {}, {}, {}, {}, 0};
-  PlotSeries distributed{o.policy.method + ", distributed termination (at its mean episode length)",
+  PlotSeries fixed{name_of(o.policy.method) + ", fixed termination step", SeriesStyle::band, {}, {}, {}, {}, 0};
+  PlotSeries distributed{name_of(o.policy.method) + ", distributed termination (at its mean episode length)",
                          SeriesStyle::points, {}, {}, {}, {}, 1};
   for (const TerminationRow& row : r.rows) {
     PlotSeries& s = row.termination == "fixed" ? fixed : distributed;
@@ -49,7 +50,7 @@ PlotSpec termination_plot(const TerminationOptions& o, const TerminationResult& 
   }
   plot.series = {fixed, distributed};
   if (r.planner) {
-    plot.references.push_back({"planner " + o.planner.settings.planner.name + " MC (" + o.env.episode.termination +
+    plot.references.push_back({"planner " + o.planner.settings.planner.name + " MC (" + name_of(o.env.episode.termination) +
                                    " termination)",
                                r.planner->congruence.mean, 6, 3});
   }
@@ -75,7 +76,7 @@ TerminationResult run_termination(const TerminationOptions& o, const std::atomic
                                                            "fixed" + std::to_string(steps))});
     }
     EnvSettings distributed = o.env;
-    distributed.episode.termination = "distributed";
+    distributed.episode.termination = TerminationMode::distributed;
     ex.note("termination: distributed");
     result.rows.push_back({"distributed", ex.evaluate_policies(policies, distributed, o.test, "distributed")});
     return true;
@@ -85,7 +86,7 @@ TerminationResult run_termination(const TerminationOptions& o, const std::atomic
   if (!collected) return result;
   if (o.planner.enabled) result.planner = ex.evaluate_planner(o.planner, o.env, o.test.seed).summary;
   const nlohmann::json details = {
-      {"method", o.policy.method},
+      {"method", name_of(o.policy.method)},
       {"policies", policies},
       {"seeds", o.policy.seeds},
       {"settings", o.env},
@@ -95,9 +96,7 @@ TerminationResult run_termination(const TerminationOptions& o, const std::atomic
                                                   {"episodes", o.planner.episodes},
                                                   {"summary", summary_to_json(*result.planner)}}
                                  : nlohmann::json()}};
-  result.plot = ex.write_results("termination", termination_csv(result.rows), termination_plot(o, result), details);
-  result.work = ex.counts();
-  result.complete = true;
+  ex.finish(result, "termination", termination_csv(result.rows), termination_plot(o, result), details);
   return result;
 }
 

@@ -6,6 +6,7 @@
 #include <type_traits>
 
 #include "core/error.hpp"
+#include "core/named_enum.hpp"
 
 namespace ffr {
 
@@ -63,29 +64,45 @@ bool converts_exactly(const nlohmann::json& value) {
   }
 }
 
+/// A field as JSON: an enum by its name, anything else as nlohmann writes it.
+template <class T>
+nlohmann::json setting_json(const T& field) {
+  if constexpr (NamedEnum<T>) return name_of(field);
+  else return field;
+}
+
 template <class T>
 void read_setting(const nlohmann::json& value, const std::string& key, T& field) {
   bool ok;
-  const char* expected;
-  if constexpr (std::is_same_v<T, bool>) ok = value.is_boolean(), expected = "true or false";
-  else if constexpr (std::is_integral_v<T>) {
+  std::string expected;
+  if constexpr (NamedEnum<T>) {
+    if (value.is_string()) {
+      field = parse_name<T>("setting '" + key + "' =", value.get<std::string>());
+      return;
+    }
+    ok = false, expected = "one of " + name_choices<T>();
+  } else if constexpr (std::is_same_v<T, bool>) {
+    ok = value.is_boolean(), expected = "true or false";
+  } else if constexpr (std::is_integral_v<T>) {
     ok = value.is_number_integer(), expected = "an integer";
     if (ok && !integer_fits<T>(value)) {
       throw Error("setting '" + key + "' = " + json_text(value) + " does not fit its type (" +
                   std::to_string(std::numeric_limits<T>::min()) + " to " + std::to_string(std::numeric_limits<T>::max()) +
                   ")");
     }
+  } else if constexpr (std::is_floating_point_v<T>) {
+    ok = value.is_number(), expected = "a number";
+  } else {
+    ok = value.is_string() && is_utf8(value.get_ref<const std::string&>()), expected = "a string of UTF-8 text";
   }
-  else if constexpr (std::is_floating_point_v<T>) ok = value.is_number(), expected = "a number";
-  else ok = value.is_string() && is_utf8(value.get_ref<const std::string&>()), expected = "a string of UTF-8 text";
   if (!ok) throw Error("setting '" + key + "' must be " + expected + ", got " + json_text(value));
-  field = value.get<T>();
+  if constexpr (!NamedEnum<T>) field = value.get<T>();
 }
 
 template <class Settings, class VisitAll>
 nlohmann::json settings_to_json(const Settings& s, VisitAll visit_all) {
   nlohmann::json j = nlohmann::json::object();
-  visit_all(s, [&](const char* section, const char* key, const auto& field) { j[section][key] = field; });
+  visit_all(s, [&](const char* section, const char* key, const auto& field) { j[section][key] = setting_json(field); });
   return j;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 #include <span>
 
+#include "core/named_enum.hpp"
 #include "deploy/greedy_law.hpp"
 #include "env/settings.hpp"
 
@@ -9,6 +10,11 @@ namespace ffr {
 /// What a policy's output is added to before it is sent (learn.base, SPEC §8): nothing,
 /// or the greedy law of the module's own observation (residual control).
 enum class BaseController { none, greedy };
+template <>
+struct EnumNames<BaseController> {
+  static constexpr std::pair<std::string_view, BaseController> names[] = {{"none", BaseController::none},
+                                                                           {"greedy", BaseController::greedy}};
+};
 
 /// The greedy law's constants for these world settings.
 deploy::GreedyParameters greedy_parameters(const WorldSettings& world);

@@ -12,7 +12,7 @@ namespace ffr {
 Env::Env(std::shared_ptr<const Task> task, const EnvSettings& settings)
     : task_(std::move(task)),
       settings_(settings),
-      termination_mode_(parse_termination_mode(settings.episode.termination)),
+      termination_mode_(settings.episode.termination),
       observation_size_(ffr::observation_size(settings.observation)) {
   const int n = size();
   if (settings_.faults.dead_motor_module >= n) {

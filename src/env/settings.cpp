@@ -110,7 +110,6 @@ void validate(const EnvSettings& s) {
   require_setting(s.episode.t_max >= 1, "episode.t_max", "must be >= 1", s.episode.t_max);
   require_setting(s.episode.fixed_steps >= 1, "episode.fixed_steps", "must be >= 1", s.episode.fixed_steps);
   require_setting(s.episode.tau > 0, "episode.tau", "must be > 0", s.episode.tau);
-  parse_termination_mode(s.episode.termination);
 }
 
 void apply_overrides(nlohmann::json& settings, const std::vector<std::string>& overrides) {
@@ -132,7 +131,8 @@ void apply_overrides(nlohmann::json& settings, const std::vector<std::string>& o
   }
 }
 
-EnvSettings load_env_settings(const std::string& path, const std::vector<std::string>& overrides) {
+EnvSettings load_env_settings(const std::string& path, const std::vector<std::string>& overrides,
+                              const std::function<void(EnvSettings&)>& edit) {
   nlohmann::json j;
   to_json(j, EnvSettings{});
   if (!path.empty()) {
@@ -148,6 +148,7 @@ EnvSettings load_env_settings(const std::string& path, const std::vector<std::st
   apply_overrides(j, overrides);
   EnvSettings s;
   from_json(j, s);
+  if (edit) edit(s);
   validate(s);
   return s;
 }

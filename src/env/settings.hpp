@@ -1,8 +1,11 @@
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include "core/named_enum.hpp"
 
 namespace ffr {
 
@@ -80,10 +83,20 @@ struct ConflictSettings {
   double collision_speed = 0.5;  ///< closing-speed threshold as a fraction of v_max
 };
 
+/// How an episode ends before T_max (SPEC §7), episode.termination: by the distributed
+/// protocol of env/termination.hpp, when every module is complete (a global oracle), or
+/// after fixed_steps.
+enum class TerminationMode { distributed, global, fixed };
+template <>
+struct EnumNames<TerminationMode> {
+  static constexpr std::pair<std::string_view, TerminationMode> names[] = {
+      {"distributed", TerminationMode::distributed}, {"global", TerminationMode::global}, {"fixed", TerminationMode::fixed}};
+};
+
 /// Episode length and termination (SPEC §6-7).
 struct EpisodeSettings {
   int t_max = 300;
-  std::string termination = "distributed";  ///< distributed | global | fixed
+  TerminationMode termination = TerminationMode::distributed;
   int fixed_steps = 300;                    ///< episode length for "fixed"
   double tau = 0.25;                        ///< "at target" distance
 };
@@ -112,8 +125,9 @@ void from_json(const nlohmann::json& j, EnvSettings& s);
 /// an unknown key or a malformed override.
 void apply_overrides(nlohmann::json& settings, const std::vector<std::string>& overrides);
 
-/// Settings from an optional JSON file (empty path: defaults), then overrides, then
-/// validation. Errors name the file or the key.
-EnvSettings load_env_settings(const std::string& path, const std::vector<std::string>& overrides);
+/// Settings from an optional JSON file (empty path: defaults), then overrides, then `edit`
+/// (a command's own typed flags), then validation. Errors name the file or the key.
+EnvSettings load_env_settings(const std::string& path, const std::vector<std::string>& overrides,
+                              const std::function<void(EnvSettings&)>& edit = {});
 
 }  // namespace ffr

@@ -4,13 +4,6 @@
 
 namespace ffr {
 
-TerminationMode parse_termination_mode(const std::string& name) {
-  if (name == "distributed") return TerminationMode::distributed;
-  if (name == "global") return TerminationMode::global;
-  if (name == "fixed") return TerminationMode::fixed;
-  throw Error("setting 'episode.termination' = '" + name + "' is unknown: use distributed, global or fixed");
-}
-
 ModuleMask cycle_virtual_roots(std::span<const int> parents) {
   const int n = static_cast<int>(parents.size());
   std::array<int, kMaxModules> walk{};

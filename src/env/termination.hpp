@@ -4,15 +4,9 @@
 
 #include "env/graph.hpp"
 #include "env/rng.hpp"
+#include "env/settings.hpp"
 
 namespace ffr {
-
-/// How an episode ends before T_max (SPEC §7), episode.termination: by the distributed
-/// protocol below, when every module is complete (a global oracle), or after fixed_steps.
-enum class TerminationMode { distributed, global, fixed };
-
-/// episode.termination's mode; throws Error naming the setting on an unknown name.
-TerminationMode parse_termination_mode(const std::string& name);
 
 /// The distributed termination protocol of SPEC §7. Messages travel along latched links
 /// only, one hop per control step; each message is lost with probability `loss`.

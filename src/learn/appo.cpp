@@ -2,7 +2,7 @@
 // observed by the module; critics V, V^MF, V^G; policy advantage A^AS = A + alpha_i A^MF
 // (7); the meta step trains beta to ascend the global objective (8)-(9). Fixed-alpha mode
 // freezes alpha for everyone and has no meta step.
-#include "learn/methods.hpp"
+#include "learn/method_factories.hpp"
 
 namespace ffr {
 namespace {

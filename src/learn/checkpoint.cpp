@@ -178,8 +178,9 @@ InitializedParts init_from_checkpoint(const std::string& path, const RunSettings
                 std::to_string(to.hidden) + " (learn.layers and learn.hidden must match)");
   }
   if (from.base != to.base) {
-    throw Error("learn.init_from '" + path + "' was trained with learn.base = " + from.base + " but this run has " +
-                to.base + ": a correction and an action are not interchangeable");
+    throw Error("learn.init_from '" + path + "' was trained with learn.base = " + name_of(from.base) +
+                " but this run has " + name_of(to.base) +
+                ": a correction and an action are not interchangeable");
   }
   const CheckpointLearner loaded = load_checkpoint_learner(path, info, source, archive);
   torch::NoGradGuard no_grad;

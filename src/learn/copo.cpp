@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "learn/methods.hpp"
+#include "learn/method_factories.hpp"
 
 namespace ffr {
 namespace {

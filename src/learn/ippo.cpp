@@ -1,5 +1,5 @@
 // IPPO-1 and IPPO-2 (SPEC §8): independent learners; they differ only in the reward.
-#include "learn/methods.hpp"
+#include "learn/method_factories.hpp"
 
 namespace ffr {
 namespace {

@@ -61,39 +61,13 @@ void require(bool ok, const std::string& key, const std::string& rule, double va
 
 }  // namespace
 
-Algorithm parse_algorithm(const std::string& name) {
-  static constexpr std::pair<std::string_view, Algorithm> kNames[] = {
-      {"appo", Algorithm::appo},   {"ippo1", Algorithm::ippo1}, {"ippo2", Algorithm::ippo2},
-      {"mfppo", Algorithm::mfppo}, {"copo", Algorithm::copo},   {"fixed-alpha", Algorithm::fixed_alpha}};
-  for (const auto& [known, algorithm] : kNames) {
-    if (name == known) return algorithm;
-  }
-  throw Error("unknown algorithm '" + name + "' (use appo, ippo1, ippo2, mfppo, copo or fixed-alpha)");
-}
-
-BaseController parse_base_controller(const std::string& name) {
-  if (name == "none") return BaseController::none;
-  if (name == "greedy") return BaseController::greedy;
-  throw Error("setting 'learn.base' = '" + name + "' is unknown: use none or greedy");
-}
-
-MetaEstimator parse_meta_estimator(const std::string& name) {
-  if (name == "auto") return MetaEstimator::automatic;
-  if (name == "copo") return MetaEstimator::copo;
-  if (name == "exact") return MetaEstimator::exact;
-  throw Error("setting 'learn.meta_estimator' = '" + name + "' is unknown: use auto, copo or exact");
-}
-
 void validate(const LearnSettings& s) {
-  parse_algorithm(s.algo);
-  parse_meta_estimator(s.meta_estimator);
-  parse_base_controller(s.base);
   require(s.critic_warmup >= 0, "critic_warmup", "must be >= 0", s.critic_warmup);
   require(s.log_std_decay_steps >= 0, "log_std_decay_steps", "must be >= 0", static_cast<double>(s.log_std_decay_steps));
   require(s.log_std_final >= -20 && s.log_std_final <= 2, "log_std_final", "must be in [-20, 2]", s.log_std_final);
-  if (!s.warm_start.empty() && s.base != "none") {
+  if (!s.warm_start.empty() && s.base != BaseController::none) {
     throw Error("setting 'learn.warm_start' clones absolute actions and cannot start a residual policy "
-                "(learn.base = " + s.base + "): use one or the other");
+                "(learn.base = " + name_of(s.base) + "): use one or the other");
   }
   require(s.alpha >= -1 && s.alpha <= 1, "alpha", "must be in [-1, 1]", s.alpha);
   require(s.steps >= 1, "steps", "must be >= 1", static_cast<double>(s.steps));
@@ -148,7 +122,8 @@ RunSettings run_settings_from_json(const nlohmann::json& j) {
   return s;
 }
 
-RunSettings load_run_settings(const std::string& path, const std::vector<std::string>& overrides) {
+RunSettings load_run_settings(const std::string& path, const std::vector<std::string>& overrides,
+                              const std::function<void(RunSettings&)>& edit) {
   nlohmann::json j = run_settings_to_json(RunSettings{});
   if (!path.empty()) {
     try {
@@ -159,6 +134,7 @@ RunSettings load_run_settings(const std::string& path, const std::vector<std::st
   }
   apply_overrides(j, overrides);
   RunSettings s = run_settings_from_json(j);
+  if (edit) edit(s);
   validate(s.env);
   validate(s.learn);
   return s;

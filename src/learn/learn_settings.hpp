@@ -1,5 +1,6 @@
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -9,15 +10,32 @@
 
 namespace ffr {
 
+/// The learning method, learn.algo (SPEC §8).
+enum class Algorithm { appo, ippo1, ippo2, mfppo, copo, fixed_alpha };
+template <>
+struct EnumNames<Algorithm> {
+  static constexpr std::pair<std::string_view, Algorithm> names[] = {
+      {"appo", Algorithm::appo},   {"ippo1", Algorithm::ippo1}, {"ippo2", Algorithm::ippo2},
+      {"mfppo", Algorithm::mfppo}, {"copo", Algorithm::copo},   {"fixed-alpha", Algorithm::fixed_alpha}};
+};
+
+/// The estimator of the meta step, learn.meta_estimator (automatic: the method's own).
+enum class MetaEstimator { automatic, copo, exact };
+template <>
+struct EnumNames<MetaEstimator> {
+  static constexpr std::pair<std::string_view, MetaEstimator> names[] = {
+      {"auto", MetaEstimator::automatic}, {"copo", MetaEstimator::copo}, {"exact", MetaEstimator::exact}};
+};
+
 /// Training settings (SPEC §8). Defaults follow ../docs/learning.md, which gives the
 /// provenance of each (CoPO, MAPPO practice) and what was measured here.
 struct LearnSettings {
-  std::string algo = "appo";  ///< appo | ippo1 | ippo2 | mfppo | copo | fixed-alpha
-  /// none | greedy: what the policy's output is added to before it is sent (SPEC §8,
-  /// residual control). With greedy the actor's output layer starts at zero, so an
-  /// untrained policy acts exactly as the greedy controller. greedy is the controller
-  /// study's recipe (docs/results.md); none trains from scratch, as the paper does.
-  std::string base = "greedy";
+  Algorithm algo = Algorithm::appo;
+  /// What the policy's output is added to before it is sent (SPEC §8, residual control).
+  /// With greedy the actor's output layer starts at zero, so an untrained policy acts
+  /// exactly as the greedy controller. greedy is the controller study's recipe
+  /// (docs/results.md); none trains from scratch, as the paper does.
+  BaseController base = BaseController::greedy;
   double alpha = 0.0;         ///< the frozen alpha of fixed-alpha, in [-1, 1]
   std::int64_t steps = 2'000'000;  ///< budget in agent-steps
   int worlds = 16;            ///< environments stepped together
@@ -64,7 +82,7 @@ struct LearnSettings {
   int meta_epochs = 5;
   /// auto: the method's own (APPO exact, CoPO copo); copo: the factorised form; exact: the
   /// per-sample form of eq. (9). SPEC §8.1.
-  std::string meta_estimator = "auto";
+  MetaEstimator meta_estimator = MetaEstimator::automatic;
   double lcf_std_init = 0.1;  ///< CoPO's initial LCF standard deviation
   int checkpoint_every = 10;  ///< iterations
   /// Demonstrations (HDF5, docs/datasets.md) to clone before the first iteration; "" for none.
@@ -83,25 +101,14 @@ struct RunSettings {
   LearnSettings learn;
 };
 
-/// The algorithm learn.algo names.
-enum class Algorithm { appo, ippo1, ippo2, mfppo, copo, fixed_alpha };
-/// learn.algo's algorithm; throws Error naming the setting and the choices on an unknown name.
-Algorithm parse_algorithm(const std::string& name);
-
-/// learn.base's base controller; throws Error naming the setting on an unknown name.
-BaseController parse_base_controller(const std::string& name);
-
-/// The estimator of the meta step, learn.meta_estimator (automatic: the method's own).
-enum class MetaEstimator { automatic, copo, exact };
-/// learn.meta_estimator's estimator; throws Error naming the setting on an unknown name.
-MetaEstimator parse_meta_estimator(const std::string& name);
-
 /// Throws Error naming the first setting out of range or unknown.
 void validate(const LearnSettings& s);
 /// {"world": ..., ..., "learn": {...}}: the environment's sections plus "learn".
 nlohmann::json run_settings_to_json(const RunSettings& s);
 RunSettings run_settings_from_json(const nlohmann::json& j);
-/// Defaults, then an optional file, then section.key=value overrides; validated.
-RunSettings load_run_settings(const std::string& path, const std::vector<std::string>& overrides);
+/// Defaults, then an optional file, then section.key=value overrides, then `edit` (a
+/// command's own typed flags); validated.
+RunSettings load_run_settings(const std::string& path, const std::vector<std::string>& overrides,
+                              const std::function<void(RunSettings&)>& edit = {});
 
 }  // namespace ffr

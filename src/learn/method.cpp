@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "learn/methods.hpp"
+#include "learn/method_factories.hpp"
 
 namespace ffr {
 
@@ -27,7 +27,7 @@ float reward_for(RewardSignal signal, float own, float mean_field, float global,
 }
 
 std::unique_ptr<Method> make_method(const LearnSettings& s, int modules) {
-  switch (parse_algorithm(s.algo)) {
+  switch (s.algo) {
     case Algorithm::ippo1: return make_ippo1();
     case Algorithm::ippo2: return make_ippo2();
     case Algorithm::mfppo: return make_mfppo();

@@ -90,7 +90,7 @@ inline bool ends_return(bool episode_done, bool truncated, bool module_stopped) 
   return (episode_done && !truncated) || module_stopped;
 }
 
-/// The method of `settings.algo` for N modules; throws Error on an unknown name.
+/// The method of `settings.algo` for N modules.
 std::unique_ptr<Method> make_method(const LearnSettings& settings, int modules);
 
 }  // namespace ffr

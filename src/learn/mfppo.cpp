@@ -4,7 +4,7 @@
 #include <bit>
 
 #include "env/env.hpp"
-#include "learn/methods.hpp"
+#include "learn/method_factories.hpp"
 
 namespace ffr {
 namespace {

@@ -29,7 +29,7 @@ deploy::PolicyData export_policy(PolicyController& policy, std::uint64_t seed) {
   data.action_size = Env::kActionSize;
   data.hidden = static_cast<std::uint32_t>(l.hidden);
   data.layers = static_cast<std::uint32_t>(l.layers);
-  if (parse_base_controller(l.base) == BaseController::greedy) {
+  if (l.base == BaseController::greedy) {
     data.base = 1;
     data.greedy = greedy_parameters(policy.settings().env.world);
   }

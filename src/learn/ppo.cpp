@@ -20,7 +20,7 @@ void copy_parameters(const torch::nn::Module& from, torch::nn::Module& to) {
   for (std::size_t k = 0; k < source.size(); ++k) target[k].copy_(source[k]);
 }
 
-bool residual(const LearnSettings& s) { return parse_base_controller(s.base) != BaseController::none; }
+bool residual(const LearnSettings& s) { return s.base != BaseController::none; }
 
 std::vector<double> initial_log_std(const LearnSettings& s) {
   if (residual(s)) return {s.residual_log_std_init, s.residual_log_std_init, s.residual_link_log_std_init};
@@ -145,7 +145,7 @@ PpoLearner::PpoLearner(const LearnSettings& settings, Method& method, int observ
     : s_(settings),
       method_(method),
       group_(group),
-      exact_meta_gradient_(exact_meta_gradient(parse_meta_estimator(settings.meta_estimator), method)),
+      exact_meta_gradient_(exact_meta_gradient(settings.meta_estimator, method)),
       actor_(observation_size, settings.hidden, settings.layers, initial_log_std(settings),
              actor_out_gain(settings)) {
   for (std::size_t k = 0; k < method.critics().size(); ++k) {

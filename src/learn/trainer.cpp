@@ -20,6 +20,7 @@
 #include "learn/checkpoint.hpp"
 #include "learn/gae.hpp"
 #include "learn/networks.hpp"
+#include "learn/step_table.hpp"
 
 namespace ffr {
 namespace {
@@ -63,30 +64,31 @@ void configure_threads(int torch_threads, int blas_threads) {
 struct Trainer::Buffers {
   int steps, agents, obs;
   int critic_in;  ///< the critics' input size; 0 when they read `observations`
-  std::vector<float> observations, critic_inputs, raw, clipped, log_probs, noise, done, valid;
-  std::vector<float> reward_own, reward_mf, reward_mf_or_own, reward_global;
-  std::vector<ModuleMask> neighbours;
-  std::vector<float> coordination;
-  std::vector<std::uint8_t> acting;    ///< per agent: it acts in the step being taken
+  // Per step and agent. The states' tables have a step more: the bootstrap state after
+  // the rollout's last step.
+  StepTable<float> observations, critic_inputs, clipped;  ///< clipped: the executed actions
+  StepTable<ModuleMask> neighbours;
+  StepTable<float> raw, log_probs, done, valid;  ///< raw: the policy's samples; valid: a sample
+  StepTable<float> reward_own, reward_mf, reward_mf_or_own, reward_global;
+  // Per agent.
+  std::vector<float> noise, coordination;
+  std::vector<std::uint8_t> acting;    ///< it acts in the step being taken
   std::vector<long> acting_agents;     ///< the agents that act, in order (capacity: all)
-  std::vector<float> returns;          ///< per agent: its return so far in this rollout
+  std::vector<float> returns;          ///< its return so far in this rollout
   std::vector<EpisodeMetrics> finals;  ///< the metrics of every world's ended episode
 
   Buffers(int t, int a, int o, int c)
       : steps(t), agents(a), obs(o), critic_in(c),
-        observations(static_cast<std::size_t>(t + 1) * a * o), critic_inputs(static_cast<std::size_t>(t + 1) * a * c),
-        raw(static_cast<std::size_t>(t) * a * kAct), clipped(static_cast<std::size_t>(t + 1) * a * kAct),
-        log_probs(static_cast<std::size_t>(t) * a), noise(a), done(static_cast<std::size_t>(t) * a),
-        valid(static_cast<std::size_t>(t) * a), reward_own(static_cast<std::size_t>(t) * a),
-        reward_mf(static_cast<std::size_t>(t) * a), reward_mf_or_own(static_cast<std::size_t>(t) * a),
-        reward_global(static_cast<std::size_t>(t) * a), neighbours(static_cast<std::size_t>(t + 1) * a),
-        coordination(a), acting(a), returns(a) {
+        observations(t + 1, a, o), critic_inputs(t + 1, a, c), clipped(t + 1, a, kAct), neighbours(t + 1, a),
+        raw(t, a, kAct), log_probs(t, a), done(t, a), valid(t, a),
+        reward_own(t, a), reward_mf(t, a), reward_mf_or_own(t, a), reward_global(t, a),
+        noise(a), coordination(a), acting(a), returns(a) {
     acting_agents.reserve(static_cast<std::size_t>(a));
   }
 
   static constexpr RewardSignal kSignals[] = {RewardSignal::own, RewardSignal::mean_field,
                                               RewardSignal::mean_field_or_own, RewardSignal::global};
-  std::vector<float>& rewards(RewardSignal r) {
+  StepTable<float>& rewards(RewardSignal r) {
     switch (r) {
       case RewardSignal::own: return reward_own;
       case RewardSignal::mean_field: return reward_mf;
@@ -102,7 +104,7 @@ Trainer::Trainer(const RunSettings& settings, std::uint64_t seed, std::string di
       seed_(seed),
       dir_(std::move(dir)),
       group_(group),
-      action_map_(parse_base_controller(settings.learn.base), settings.env),
+      action_map_(settings.learn.base, settings.env),
       rng_(process_rng(seed, group.rank())) {
   validate(settings_.env);
   validate(settings_.learn);
@@ -210,7 +212,7 @@ std::optional<nlohmann::json> Trainer::iterate_unless(const std::atomic<bool>& s
   const int a = buf.agents;
   std::vector<long> keep;
   for (long k = 0; k < static_cast<long>(std::max(used, 0)) * a; ++k) {
-    if (buf.valid[k] > 0) keep.push_back(k);
+    if (buf.valid.row_value(k) > 0) keep.push_back(k);
   }
   std::optional<nlohmann::json> summary = summarise_rollout(buf, used, keep.size());
   if (!summary) {
@@ -224,15 +226,17 @@ std::optional<nlohmann::json> Trainer::iterate_unless(const std::atomic<bool>& s
   // The critics' values (one batched pass of each), then GAE per critic.
   const bool shared_input = method_->critic_input_is_observation();
   const torch::Tensor stored_observations =
-      torch::from_blob(buf.observations.data(), {static_cast<long>(used + 1) * a, buf.obs});
+      torch::from_blob(buf.observations.all().data(), {static_cast<long>(used + 1) * a, buf.obs});
   const torch::Tensor critic_in =
       shared_input ? stored_observations
-                   : torch::from_blob(buf.critic_inputs.data(), {static_cast<long>(used + 1) * a, buf.critic_in});
+                   : torch::from_blob(buf.critic_inputs.all().data(), {static_cast<long>(used + 1) * a, buf.critic_in});
   // GAE reads the value of every sample's state and of the state after it; the rows of
   // stopped modules and ended worlds (most rows, once episodes end early) stay at zero.
   std::vector<long> read;
   for (long k = 0; k < static_cast<long>(used + 1) * a; ++k) {
-    if ((k < static_cast<long>(used) * a && buf.valid[k] > 0) || (k >= a && buf.valid[k - a] > 0)) read.push_back(k);
+    if ((k < static_cast<long>(used) * a && buf.valid.row_value(k) > 0) || (k >= a && buf.valid.row_value(k - a) > 0)) {
+      read.push_back(k);
+    }
   }
   const torch::Tensor read_rows = torch::tensor(read, torch::kLong);
   const torch::Tensor read_values = learner_->values(critic_in.index_select(0, read_rows));
@@ -248,8 +252,8 @@ std::optional<nlohmann::json> Trainer::iterate_unless(const std::atomic<bool>& s
     const float* computed = v.data_ptr<float>();
     for (std::size_t r = 0; r < read.size(); ++r) values[static_cast<std::size_t>(read[r])] = computed[r];
     const double gamma = critics[h].global_discount ? settings_.learn.gamma_global : settings_.learn.gamma;
-    compute_gae(buf.rewards(critics[h].reward), values, buf.done, used, a, gamma, settings_.learn.lambda, advantages,
-                returns);
+    compute_gae(buf.rewards(critics[h].reward).all(), values, buf.done.all(), used, a, gamma, settings_.learn.lambda,
+                advantages, returns);
     batch.advantages.push_back(gather(advantages));
     batch.returns.push_back(gather(returns));
     batch.old_values.push_back(gather(values));
@@ -258,8 +262,9 @@ std::optional<nlohmann::json> Trainer::iterate_unless(const std::atomic<bool>& s
   batch.critic_input =
       shared_input ? batch.observations : critic_in.slice(0, 0, static_cast<long>(used) * a).index_select(0, index);
   batch.raw_actions =
-      torch::from_blob(buf.raw.data(), {static_cast<long>(used) * a, kAct}).index_select(0, index).clone();
-  batch.log_probs = torch::from_blob(buf.log_probs.data(), {static_cast<long>(used) * a}).index_select(0, index).clone();
+      torch::from_blob(buf.raw.all().data(), {static_cast<long>(used) * a, kAct}).index_select(0, index).clone();
+  batch.log_probs =
+      torch::from_blob(buf.log_probs.all().data(), {static_cast<long>(used) * a}).index_select(0, index).clone();
   batch.modules = index.remainder(task_->size());
   batch.noise = torch::from_blob(buf.noise.data(), {a}).index_select(0, index.remainder(a)).clone();
 
@@ -311,10 +316,9 @@ int Trainer::collect(Buffers& buf, const std::atomic<bool>& stop) {
     buf.acting_agents.resize(static_cast<std::size_t>(buf.agents));
     std::iota(buf.acting_agents.begin(), buf.acting_agents.end(), 0L);
     const torch::Tensor mean = policy_mean(buf, t, buf.acting_agents);
-    const std::size_t first = static_cast<std::size_t>(t) * buf.agents;
-    action_map_.apply(std::span(buf.observations).subspan(first * buf.obs, static_cast<std::size_t>(buf.agents) * buf.obs),
+    action_map_.apply(buf.observations.step(t),
                       std::span<const float>(mean.data_ptr<float>(), static_cast<std::size_t>(mean.numel())),
-                      std::span(buf.clipped).subspan(first * kAct, static_cast<std::size_t>(buf.agents) * kAct));
+                      buf.clipped.step(t));
   }
   if (!method_->critic_input_is_observation()) write_critic_inputs(buf, t);
   return t;
@@ -328,9 +332,9 @@ void Trainer::begin_rollout(Buffers& buf) {
     method_->begin_episode(coordination, std::span(buf.noise).subspan(static_cast<std::size_t>(b) * n, n), rng_);
     env_->env(b).set_coordination(coordination);
   }
-  std::fill(buf.valid.begin(), buf.valid.end(), 0.0f);
-  std::fill(buf.done.begin(), buf.done.end(), 1.0f);
-  for (const RewardSignal signal : Buffers::kSignals) std::ranges::fill(buf.rewards(signal), 0.0f);
+  buf.valid.fill(0.0f);
+  buf.done.fill(1.0f);
+  for (const RewardSignal signal : Buffers::kSignals) buf.rewards(signal).fill(0.0f);
   std::ranges::fill(buf.returns, 0.0f);
   buf.finals.clear();
 }
@@ -343,19 +347,14 @@ bool Trainer::any_world_running() const {
 }
 
 void Trainer::store_state(Buffers& buf, int t) const {
-  const int n = task_->size(), a = buf.agents;
-  const auto o = env_->observations();
-  std::copy(o.begin(), o.end(), buf.observations.begin() + static_cast<std::ptrdiff_t>(t) * a * buf.obs);
-  for (int b = 0; b < env_->worlds(); ++b) {
-    const auto nb = env_->env(b).neighbours();
-    std::copy(nb.begin(), nb.end(), buf.neighbours.begin() + static_cast<std::ptrdiff_t>(t) * a + b * n);
-  }
+  const int n = task_->size();
+  std::ranges::copy(env_->observations(), buf.observations.step(t).begin());
+  for (int b = 0; b < env_->worlds(); ++b) std::ranges::copy(env_->env(b).neighbours(), &buf.neighbours.at(t, b * n));
 }
 
 torch::Tensor Trainer::policy_mean(Buffers& buf, int t, std::span<long> agents) const {
   torch::NoGradGuard no_grad;
-  const torch::Tensor observations = torch::from_blob(
-      buf.observations.data() + static_cast<std::ptrdiff_t>(t) * buf.agents * buf.obs, {buf.agents, buf.obs});
+  const torch::Tensor observations = torch::from_blob(buf.observations.step(t).data(), {buf.agents, buf.obs});
   if (agents.size() == static_cast<std::size_t>(buf.agents)) return learner_->actor()->mean(observations).contiguous();
   const torch::Tensor rows = torch::from_blob(agents.data(), {static_cast<long>(agents.size())}, torch::kLong);
   return learner_->actor()->mean(observations.index_select(0, rows)).contiguous();
@@ -373,35 +372,26 @@ void Trainer::sample_actions(Buffers& buf, int t) {
   }
   const torch::Tensor mean = policy_mean(buf, t, buf.acting_agents);
   const std::span<const float> log_std(learner_->actor()->log_std().data_ptr<float>(), kAct);
-  const std::size_t first = static_cast<std::size_t>(t) * a * kAct;
-  std::fill(buf.raw.begin() + static_cast<std::ptrdiff_t>(first),
-            buf.raw.begin() + static_cast<std::ptrdiff_t>(first + static_cast<std::size_t>(a) * kAct), 0.0f);
+  std::ranges::fill(buf.raw.step(t), 0.0f);
   for (std::size_t r = 0; r < buf.acting_agents.size(); ++r) {
-    const auto k = static_cast<std::size_t>(buf.acting_agents[r]);
-    const std::size_t at = first + k * kAct;
-    buf.log_probs[static_cast<std::size_t>(t) * a + k] = static_cast<float>(
-        sample_gaussian(std::span<const float>(mean.data_ptr<float>() + r * kAct, kAct), log_std, rng_,
-                        std::span(buf.raw).subspan(at, kAct), std::span(buf.clipped).subspan(at, kAct)));
+    const long k = buf.acting_agents[r];
+    buf.log_probs.at(t, k) =
+        static_cast<float>(sample_gaussian(std::span<const float>(mean.data_ptr<float>() + r * kAct, kAct), log_std,
+                                           rng_, buf.raw.row(t, k), buf.clipped.row(t, k)));
   }
   // What the modules execute is the base's action plus the raw sample, clipped; the
   // log-prob stays the policy's own, on the raw sample (SPEC §8).
-  const std::size_t rows = static_cast<std::size_t>(a);
-  action_map_.apply(std::span(buf.observations).subspan(static_cast<std::size_t>(t) * rows * buf.obs, rows * buf.obs),
-                    std::span(buf.raw).subspan(first, rows * kAct), std::span(buf.clipped).subspan(first, rows * kAct));
+  action_map_.apply(buf.observations.step(t), buf.raw.step(t), buf.clipped.step(t));
   for (int k = 0; k < a; ++k) {
-    if (!active[static_cast<std::size_t>(k)]) {
-      std::fill_n(buf.clipped.begin() + static_cast<std::ptrdiff_t>(first + static_cast<std::size_t>(k) * kAct), kAct,
-                  0.0f);
-    }
+    if (!active[static_cast<std::size_t>(k)]) std::ranges::fill(buf.clipped.row(t, k), 0.0f);
   }
 }
 
 void Trainer::step_worlds(Buffers& buf, int t) {
-  const int n = task_->size(), a = buf.agents;
+  const int n = task_->size();
   // A module-step is a sample when the module acted: its world ran and it had not stopped.
   std::ranges::copy(env_->active(), buf.acting.begin());
-  env_->step(std::span<const float>(buf.clipped.data() + static_cast<std::ptrdiff_t>(t) * a * kAct,
-                                    static_cast<std::size_t>(a) * kAct));
+  env_->step(buf.clipped.step(t));
   const auto r = env_->rewards(), r_mf = env_->mean_field_rewards(), r_g = env_->global_rewards();
   for (int b = 0; b < env_->worlds(); ++b) {
     const Env& e = env_->env(b);
@@ -409,33 +399,22 @@ void Trainer::step_worlds(Buffers& buf, int t) {
     for (int i = 0; i < n; ++i) {
       const int k = b * n + i;
       if (!buf.acting[k]) continue;
-      const std::size_t at = static_cast<std::size_t>(t) * a + k;
-      buf.valid[at] = 1.0f;
+      buf.valid.at(t, k) = 1.0f;
       for (const RewardSignal signal : Buffers::kSignals) {
-        buf.rewards(signal)[at] = reward_for(signal, r[k], r_mf[k], r_g[b], e.neighbours()[i] != 0);
+        buf.rewards(signal).at(t, k) = reward_for(signal, r[k], r_mf[k], r_g[b], e.neighbours()[i] != 0);
       }
       buf.returns[k] += r[k];
       const bool module_stopped = (e.terminated_modules() & module_bit(i)) != 0;
-      buf.done[at] = ends_return(e.done(), e.truncated(), module_stopped) ? 1.0f : 0.0f;
+      buf.done.at(t, k) = ends_return(e.done(), e.truncated(), module_stopped) ? 1.0f : 0.0f;
     }
   }
 }
 
 void Trainer::write_critic_inputs(Buffers& buf, int last) const {
-  const int a = buf.agents;
   for (int s = 0; s <= last; ++s) {
-    const RolloutState state{
-        std::span<const float>(buf.observations).subspan(static_cast<std::size_t>(s) * a * buf.obs,
-                                                         static_cast<std::size_t>(a) * buf.obs),
-        std::span<const float>(buf.clipped).subspan(static_cast<std::size_t>(s) * a * kAct,
-                                                    static_cast<std::size_t>(a) * kAct),
-        std::span<const ModuleMask>(buf.neighbours).subspan(static_cast<std::size_t>(s) * a, a), buf.obs,
-        task_->size()};
-    for (int k = 0; k < a; ++k) {
-      method_->critic_input(state, k,
-                            std::span(buf.critic_inputs)
-                                .subspan((static_cast<std::size_t>(s) * a + k) * buf.critic_in, buf.critic_in));
-    }
+    const RolloutState state{buf.observations.step(s), buf.clipped.step(s), buf.neighbours.step(s), buf.obs,
+                             task_->size()};
+    for (int k = 0; k < buf.agents; ++k) method_->critic_input(state, k, buf.critic_inputs.row(s, k));
   }
 }
 

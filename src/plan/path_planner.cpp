@@ -16,6 +16,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/text.hpp"
 #include "env/rng.hpp"
 #include "plan/segment_disk.hpp"
 
@@ -106,9 +107,7 @@ ob::PlannerPtr make_planner(const ob::SpaceInformationPtr& si, const PathPlanner
   // OMPL reserves the name BITstar for the r-disc variant; the default is k-nearest.
   else if (settings.name == "bitstar") planner = std::make_shared<og::BITstar>(si, "kBITstar");
   else {
-    std::string names;
-    for (const std::string& n : path_planner_names()) names += (names.empty() ? "" : ", ") + n;
-    throw Error("setting 'planner.name' = '" + settings.name + "' is unknown: use " + names);
+    throw Error("setting 'planner.name' = '" + settings.name + "' is unknown: use " + joined(path_planner_names()));
   }
   auto& params = planner->params();
   if (params.hasParam("range")) params.setParam("range", std::to_string(settings.range));
