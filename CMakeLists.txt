@@ -10,6 +10,16 @@ option(FFR_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(FFR_MPI "Share analyses among MPI ranks (Open MPI) when MPI is found" ON)
 option(FFR_PYTHON "Build the Python binding (python/) when pybind11 is found" ON)
 option(FFR_FUZZ "Build the libFuzzer targets of tests/fuzz, with ASan and UBSan (clang only)" OFF)
+# Unity build: each library's sources compile in batches of up to 10 (CMake's
+# UNITY_BUILD), so the headers they share (libtorch, nlohmann-json, CLI11, Eigen, OMPL) are
+# parsed once a batch instead of once a file. A cold build takes about half the time
+# (docs/benchmarks.md, "Building ffr"); an edit recompiles its whole batch. scripts/build.sh
+# turns it on; a plain cmake configure leaves it off, for file-by-file development.
+option(FFR_UNITY "Compile each target's sources in batches (a faster cold build)" OFF)
+if(FFR_UNITY)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 10)
+endif()
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
