@@ -58,7 +58,7 @@ template <NamedEnum E>
 CLI::Validator names_of() {
   return CLI::Validator(
       [](const std::string& text) -> std::string {
-        return value_named<E>(text) ? "" : "'" + text + "' is unknown: use " + name_choices<E>();
+        return value_named<E>(text) ? "" : unknown_name<E>(text);
       },
       "");
 }

@@ -51,12 +51,18 @@ std::string name_choices() {
   return text;
 }
 
+/// "'NAME' is unknown: use ...": what every refusal of a name says.
+template <NamedEnum E>
+std::string unknown_name(const std::string& name) {
+  return "'" + name + "' is unknown: use " + name_choices<E>();
+}
+
 /// The value called `name`; throws Error "WHAT 'NAME' is unknown: use ..." naming the
 /// choices, `what` being the setting or flag ("setting 'learn.algo' =", "--methods:").
 template <NamedEnum E>
 E parse_name(const std::string& what, const std::string& name) {
   if (const std::optional<E> value = value_named<E>(name)) return *value;
-  throw Error(what + " '" + name + "' is unknown: use " + name_choices<E>());
+  throw Error(what + " " + unknown_name<E>(name));
 }
 
 }  // namespace ffr
