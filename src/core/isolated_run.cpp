@@ -19,6 +19,9 @@
 
 #include "core/error.hpp"
 
+// The sanitizers' runtime, when the program has one (a weak reference is null otherwise).
+extern "C" void __sanitizer_set_death_callback(void (*callback)()) __attribute__((weak));
+
 namespace ffr {
 namespace {
 
@@ -42,6 +45,9 @@ std::uint64_t data_bytes() {
   // A crash kills the child outright: the handlers it inherited (a sanitizer's, a fuzzer's)
   // would report it, or save the input, as if the parent had crashed.
   for (int crash : {SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT}) std::signal(crash, SIG_DFL);
+  // Likewise a sanitizer's report in the child: libFuzzer's death callback would save the
+  // input as a crash of the fuzzer, which only sees the child's exit status.
+  if (__sanitizer_set_death_callback != nullptr) __sanitizer_set_death_callback(nullptr);
   // The child ends with its parent (killed, or interrupted), not minutes later on its own.
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
   // A malformed size field can make a reader allocate without bound (a fuzzed checkpoint
