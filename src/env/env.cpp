@@ -57,6 +57,10 @@ void Env::set_coordination(std::span<const float> values) {
   for (int i = 0; i < size(); ++i) {
     out_.observations[static_cast<std::size_t>(i) * observation_size_ + obs::kCoordination] = coordination_[i];
   }
+  // Set after a reset (Controller::begin_episode): the frame of this step is what it sees.
+  if (record_ != nullptr && !record_->frames.empty() && record_->frames.back().step == step_) {
+    record_->frames.back().coordination = coordination_;
+  }
 }
 
 void Env::record_into(EpisodeRecord* record) {
@@ -243,7 +247,8 @@ void Env::sense() {
 }
 
 void Env::record_frame() {
-  record_->frames.push_back({step_, positions_, {parents().begin(), parents().end()}, terminated_modules()});
+  record_->frames.push_back({step_, positions_, {parents().begin(), parents().end()}, terminated_modules(), velocities_,
+                             {out_.rewards.begin(), out_.rewards.end()}, coordination_});
 }
 
 ModuleMask Env::local_ok() const {

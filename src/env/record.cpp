@@ -1,6 +1,7 @@
 #include "env/record.hpp"
 
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
@@ -30,6 +31,22 @@ T get(const nlohmann::json& j, const char* key, const std::string& where) {
   }
 }
 
+/// A key that older records lack: `fallback` when absent, else read as get() reads.
+template <class T>
+T get_or(const nlohmann::json& j, const char* key, const std::string& where, T fallback) {
+  return j.is_object() && j.contains(key) ? get<T>(j, key, where) : fallback;
+}
+
+/// `values` as floats; one that a float cannot hold is refused, not rounded to infinity.
+std::vector<float> floats(const std::vector<double>& values, const char* key, const std::string& where) {
+  std::vector<float> out;
+  for (double v : values) {
+    if (!(std::abs(v) <= std::numeric_limits<float>::max())) throw Error(where + ": '" + key + "' holds " + std::to_string(v) + ", which does not fit a float");
+    out.push_back(static_cast<float>(v));
+  }
+  return out;
+}
+
 }  // namespace
 
 void to_json(nlohmann::json& j, const EpisodeMetrics& m) {
@@ -43,6 +60,7 @@ void to_json(nlohmann::json& j, const EpisodeMetrics& m) {
 nlohmann::json episode_to_json(const EpisodeRecord& r) {
   nlohmann::json j;
   j["task"] = r.task;
+  j["controller"] = r.controller;
   j["seed"] = r.seed;
   j["radius"] = r.radius;
   j["dt"] = r.dt;
@@ -58,8 +76,20 @@ nlohmann::json episode_to_json(const EpisodeRecord& r) {
       x.push_back(rounded(p.x()));
       y.push_back(rounded(p.y()));
     }
-    frames.push_back({{"step", f.step}, {"x", std::move(x)}, {"y", std::move(y)},
-                      {"parents", f.parents}, {"terminated", mask_to_json(f.terminated)}});
+    nlohmann::json frame = {{"step", f.step}, {"x", std::move(x)}, {"y", std::move(y)},
+                            {"parents", f.parents}, {"terminated", mask_to_json(f.terminated)}};
+    if (!f.velocities.empty()) {
+      nlohmann::json vx = nlohmann::json::array(), vy = nlohmann::json::array();
+      for (const Vec2& v : f.velocities) {
+        vx.push_back(rounded(v.x()));
+        vy.push_back(rounded(v.y()));
+      }
+      frame["vx"] = std::move(vx);
+      frame["vy"] = std::move(vy);
+    }
+    if (!f.rewards.empty()) frame["reward"] = f.rewards;
+    if (!f.coordination.empty()) frame["coordination"] = f.coordination;
+    frames.push_back(std::move(frame));
   }
   j["frames"] = std::move(frames);
   nlohmann::json events = nlohmann::json::array();
@@ -74,6 +104,7 @@ nlohmann::json episode_to_json(const EpisodeRecord& r) {
 EpisodeRecord episode_from_json(const nlohmann::json& j, const std::string& source) {
   EpisodeRecord r;
   r.task = get<std::string>(j, "task", source);
+  r.controller = get_or<std::string>(j, "controller", source, "");
   r.seed = get<std::uint64_t>(j, "seed", source);
   r.radius = get<double>(j, "radius", source);
   r.dt = get<double>(j, "dt", source);
@@ -101,6 +132,15 @@ EpisodeRecord episode_from_json(const nlohmann::json& j, const std::string& sour
       if (frame.parents[i] < -1 || frame.parents[i] >= n) throw Error(where + ": parent of module " + std::to_string(i) + " is not a module");
       frame.positions.emplace_back(x[i], y[i]);
     }
+    const auto vx = get_or<std::vector<double>>(f, "vx", where, {}), vy = get_or<std::vector<double>>(f, "vy", where, {});
+    frame.rewards = floats(get_or<std::vector<double>>(f, "reward", where, {}), "reward", where);
+    frame.coordination = floats(get_or<std::vector<double>>(f, "coordination", where, {}), "coordination", where);
+    const auto one_each_or_none = [n](std::size_t size) { return size == 0 || static_cast<int>(size) == n; };
+    if (vx.size() != vy.size() || !one_each_or_none(vx.size()) || !one_each_or_none(frame.rewards.size()) ||
+        !one_each_or_none(frame.coordination.size())) {
+      throw Error(where + ": 'vx', 'vy', 'reward' and 'coordination' must have one entry per module, or be absent");
+    }
+    for (std::size_t i = 0; i < vx.size(); ++i) frame.velocities.emplace_back(vx[i], vy[i]);
     for (int i : get<std::vector<int>>(f, "terminated", where)) {
       if (i < 0 || i >= n) throw Error(where + ": terminated module " + std::to_string(i) + " is not a module");
       frame.terminated |= module_bit(i);

@@ -16,12 +16,19 @@ struct RecordedFrame {
   std::vector<Vec2> positions;
   std::vector<int> parents;
   ModuleMask terminated = 0;
+  /// What the viewer's inspector shows. Each is empty in a record written before it was
+  /// kept, or one entry per module: the true velocity, R_i (1) of the step that led to this
+  /// frame (0 at step 0), and the coordination input the module observed (α, φ, ...).
+  std::vector<Vec2> velocities{};
+  std::vector<float> rewards{};
+  std::vector<float> coordination{};
 };
 
 /// Everything needed to replay, score or draw an episode: the task's goals and target
 /// topology, each frame, and the conflict log.
 struct EpisodeRecord {
   std::string task;
+  std::string controller{};  ///< who played it ("greedy", a policy's run folder), "" if not said
   std::uint64_t seed = 0;
   double radius = 0.5;
   double dt = 0.1;

@@ -97,6 +97,7 @@ RolloutResult run_rollout(std::shared_ptr<const Task> task, const EnvSettings& s
   for (int e = 0; e < options.episodes; ++e) {
     const std::uint64_t seed = episode_seed(options.seed, 0, static_cast<std::uint64_t>(e));
     EpisodeRecord record;
+    record.controller = options.controller;
     env.record_into(options.record ? &record : nullptr);
     run_episode(env, controller, seed, actions);
     result.seeds.push_back(seed);

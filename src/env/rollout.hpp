@@ -44,7 +44,8 @@ std::string summary_table(std::span<const MetricsSummary> summaries, std::span<c
 struct RolloutOptions {
   int episodes = 10;
   std::uint64_t seed = 1;
-  bool record = true;  ///< keep every episode's record (positions, links, events)
+  bool record = true;        ///< keep every episode's record (positions, links, events)
+  std::string controller{};  ///< written into each record: who played it
 };
 
 struct RolloutResult {
