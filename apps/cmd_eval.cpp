@@ -43,13 +43,15 @@ void EvalCommand::operator()() const {
   const OutputLock claim = claim_output_dir(dir, overwrite.existing());
   RolloutOptions opts = ro;
   opts.record = render;
+  opts.controller = std::filesystem::path(run_dir).filename().string();
   const std::unique_ptr<Controller> reference = beside.empty() ? nullptr : make_controller(beside);
   const RolloutResult result = run_rollout(task, s, controller, opts, true);
   std::printf("policy %s · task %s · %s · seed %llu\n", file.c_str(), task->name.c_str(),
               deterministic ? "deterministic" : "stochastic", static_cast<unsigned long long>(ro.seed));
   nlohmann::json extra = {{"policy", file}, {"episodes", ro.episodes}, {"seed", ro.seed}, {"deterministic", deterministic}};
+  RolloutResult other;
   if (reference) {
-    const RolloutResult other = run_rollout(task, s, *reference, {ro.episodes, ro.seed, false}, false);
+    other = run_rollout(task, s, *reference, {ro.episodes, ro.seed, render, beside}, false);
     const MetricsSummary both[] = {result.summary, other.summary};
     const std::string names[] = {"policy", beside};
     std::printf("%s", summary_table(both, names).c_str());
@@ -58,7 +60,7 @@ void EvalCommand::operator()() const {
     std::printf("%s", summary_table(result.summary).c_str());
   }
   write_rollout(dir, result, "eval", s, extra);
-  if (render) render_rollout(dir, result);
+  if (render) render_rollout(dir, result, reference ? &other : nullptr);
   std::printf("wrote %s/\n", dir.c_str());
 }
 
@@ -72,7 +74,7 @@ void add_eval(CLI::App& app, Run& run) {
   eval->add_option("--episodes", c->ro.episodes, "Episodes")->check(CLI::Range(1, 100000))->capture_default_str();
   eval->add_option("--seed", c->ro.seed, "Evaluation seed")->capture_default_str();
   eval->add_flag("--deterministic", c->deterministic, "Act with the policy's mean instead of sampling");
-  eval->add_flag("--render", c->render, "Also write each episode's film strip and GIF");
+  eval->add_flag("--render", c->render, "Also write each episode's film strip and GIF, and view.html, the interactive viewer");
   eval->add_option("--beside", c->beside,
                    "Also play this scripted controller (greedy) on the same episodes and print it beside the policy");
   eval->add_option("--out", c->out, "Output folder (default: eval_<task>_seed<K> in the policy's run folder)");

@@ -34,6 +34,7 @@ void PlanCommand::operator()() const {
   PlanningController controller(p);
   RolloutOptions opts = ro;
   opts.record = !out.empty();
+  opts.controller = "planner " + p.planner.name;
   const RolloutResult result = run_rollout(task, s, controller, opts, true);
   nlohmann::json plans = nlohmann::json::array();
   for (const PlanResult& r : controller.plans()) plans.push_back(plan_to_json(r));
@@ -67,7 +68,7 @@ void add_plan(CLI::App& app, Run& run) {
   plan->add_option("--seed", c->ro.seed, "Run seed (episode e plans and runs with a seed derived from it)")
       ->capture_default_str();
   plan->add_option("--out", c->out, "Output folder: settings, plans, metrics, summary, episode records");
-  plan->add_flag("--render", c->render, "Also write each episode's film strip and GIF (needs --out)");
+  plan->add_flag("--render", c->render, "Also write each episode's film strip and GIF, and view.html, the interactive viewer (needs --out)");
   c->overwrite.add_to(*plan);
   plan->callback([&run, c] { run = [c] { (*c)(); }; });
 }

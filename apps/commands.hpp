@@ -20,6 +20,7 @@ void add_shapes(CLI::App& app, Run& run);
 void add_task(CLI::App& app, Run& run);
 void add_rollout(CLI::App& app, Run& run);
 void add_render(CLI::App& app, Run& run);
+void add_view(CLI::App& app, Run& run);
 void add_train(CLI::App& app, Run& run);
 void add_eval(CLI::App& app, Run& run);
 void add_plan(CLI::App& app, Run& run);

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   ffr::cli::add_task(app, run);
   ffr::cli::add_rollout(app, run);
   ffr::cli::add_render(app, run);
+  ffr::cli::add_view(app, run);
   ffr::cli::add_train(app, run);
   ffr::cli::add_eval(app, run);
   ffr::cli::add_plan(app, run);

@@ -303,11 +303,60 @@ TEST_F(Cli, TrainFlagsReachTheSettingsTypedAndNamesAreCheckedByFlag) {
   EXPECT_EQ(j["settings"]["task"]["modules"], 6);
 }
 
+/// The data of a viewer page (`ffr view`, --render), parsed.
+nlohmann::json viewer_data(const fs::path& page) {
+  std::ifstream in(page);
+  const std::string html(std::istreambuf_iterator<char>(in), {});
+  const std::string open = "id=\"ffr-data\">";
+  const std::size_t begin = html.find(open) + open.size();
+  return nlohmann::json::parse(html.substr(begin, html.find("</script>", begin) - begin));
+}
+
+TEST_F(Cli, ViewWritesOnePageOfEpisodesSideBySideAndRefusesBadEpisodes) {
+  const fs::path greedy = dir_ / "greedy", idle = dir_ / "idle", other = dir_ / "other";
+  ASSERT_EQ(ffr("rollout --task r2t --controller greedy --episodes 1 --render --out " + greedy.string()).status, 0);
+  ASSERT_EQ(ffr("rollout --task r2t --controller idle --episodes 1 --set episode.t_max=20 --out " + idle.string()).status, 0);
+  ASSERT_EQ(ffr("rollout --task r2a --controller idle --episodes 1 --set episode.t_max=5 --out " + other.string()).status, 0);
+  // --render writes the page beside the film strips.
+  EXPECT_TRUE(fs::exists(greedy / "episode_0.gif"));
+  EXPECT_EQ(viewer_data(greedy / "view.html")["runs"][0]["label"], "greedy");
+  const std::string a = (greedy / "episodes/episode_000.json").string(), b = (idle / "episodes/episode_000.json").string();
+  const fs::path page = dir_ / "side.html";
+  const Outcome o = ffr("view --episode " + a + " --episode " + b + " --out " + page.string());
+  ASSERT_EQ(o.status, 0) << o.output;
+  EXPECT_THAT(o.output, HasSubstr("2 episodes side by side"));
+  const nlohmann::json data = viewer_data(page);
+  ASSERT_EQ(data["runs"].size(), 2u);
+  EXPECT_EQ(data["runs"][1]["label"], "idle");
+  EXPECT_EQ(data["runs"][1]["episodes"][0]["frames"].size(), 21u);
+  expect_error(ffr("view --episode " + a + " --out " + page.string()), "--overwrite");
+  EXPECT_EQ(ffr("view --episode " + a + " --overwrite --out " + page.string()).status, 0);
+  expect_error(ffr("view --episode " + a + " --episode " + (other / "episodes/episode_000.json").string() + " --out " +
+                   (dir_ / "x.html").string()),
+               "episodes of different tasks cannot play side by side");
+  expect_error(ffr("view --episode " + (dir_ / "nope.json").string()), "nope.json");
+  expect_error(ffr("view --episode " + write("junk.json", "{\"task\": 1}") + " --out " + (dir_ / "x.html").string()),
+               "junk.json");
+  expect_error(ffr("view --episode " + write("broken.json", "{\"task\"") + " --out " + (dir_ / "x.html").string()),
+               "broken.json");
+  expect_error(ffr("view --episode " + a + " --out " + write("plain", "x") + "/x.html"), "plain");
+  expect_error(ffr("rollout --render --episodes 1"), "--render needs --out");
+  EXPECT_FALSE(fs::exists(dir_ / "x.html"));
+}
+
 TEST_F(Cli, EvalPrintsAScriptedControllerBesideThePolicyOnTheSameEpisodes) {
   const std::string policy = std::string(FFR_SOURCE_DIR) + "/data/policies/appo-r2t";
   const std::string out = (dir_ / "eval").string();
-  const Outcome o = ffr("eval --policy " + policy + " --episodes 2 --seed 3 --deterministic --beside greedy --out " + out);
+  const Outcome o =
+      ffr("eval --policy " + policy + " --episodes 2 --seed 3 --deterministic --beside greedy --render --out " + out);
   ASSERT_EQ(o.status, 0) << o.output;
+  // The viewer plays the policy's episodes and greedy's on the same seeds in step.
+  const nlohmann::json view = viewer_data(dir_ / "eval" / "view.html");
+  ASSERT_EQ(view["runs"].size(), 2u);
+  EXPECT_EQ(view["runs"][0]["label"], "appo-r2t");
+  EXPECT_EQ(view["runs"][1]["label"], "greedy");
+  ASSERT_EQ(view["runs"][1]["episodes"].size(), 2u);
+  EXPECT_EQ(view["runs"][0]["episodes"][1]["seed"], view["runs"][1]["episodes"][1]["seed"]);
   EXPECT_THAT(o.output, HasSubstr("metric                     policy    ± SEM     greedy    ± SEM"));
   std::ifstream in(dir_ / "eval" / "settings.json");
   const nlohmann::json j = nlohmann::json::parse(in);

@@ -1,11 +1,13 @@
 #include "analysis/rollout_output.hpp"
 
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 
 #include "core/file_io.hpp"
 #include "core/run_info.hpp"
 #include "render/render.hpp"
+#include "render/viewer.hpp"
 
 namespace ffr {
 
@@ -34,12 +36,18 @@ void write_rollout(const std::string& dir, const RolloutResult& result, const st
   }
 }
 
-void render_rollout(const std::string& dir, const RolloutResult& result) {
+void render_rollout(const std::string& dir, const RolloutResult& result, const RolloutResult* beside) {
   for (std::size_t e = 0; e < result.records.size(); ++e) {
     const std::string stem = dir + "/episode_" + std::to_string(e);
     render_film_strip(result.records[e], {}, stem + ".png");
     render_gif(result.records[e], stem + ".gif");
   }
+  std::vector<ViewerRun> runs;
+  for (const RolloutResult* r : {&result, beside}) {
+    if (r == nullptr || r->records.empty()) continue;
+    runs.push_back({r->records.front().controller, dir, r->records});
+  }
+  if (!runs.empty()) write_viewer(runs, std::filesystem::path(dir).filename().string(), dir + "/view.html");
 }
 
 }  // namespace ffr

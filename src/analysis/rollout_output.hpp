@@ -15,7 +15,10 @@ namespace ffr {
 void write_rollout(const std::string& dir, const RolloutResult& result, const std::string& command,
                    const EnvSettings& settings, nlohmann::json details);
 
-/// Draws every recorded episode as `dir`/episode_E.png (film strip) and .gif.
-void render_rollout(const std::string& dir, const RolloutResult& result);
+/// Draws every recorded episode as `dir`/episode_E.png (film strip) and .gif, and writes
+/// `dir`/view.html: the interactive viewer of them (render/viewer.hpp), with the episodes
+/// of `beside`, played on the same seeds, in step beside them. Each column is labelled with
+/// its records' controller.
+void render_rollout(const std::string& dir, const RolloutResult& result, const RolloutResult* beside = nullptr);
 
 }  // namespace ffr
