@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages ffr needs. Idempotent: when everything is present it
 # only checks and returns; otherwise it runs one apt-get update and one install.
+#   scripts/install-deps.sh            what building, the demo and the C++/Python tests need
+#   scripts/install-deps.sh --browser  that, and Chromium for the viewer's browser tests
+#                                      (tests/web; scripts/test.sh asks for it)
 set -euo pipefail
 
 packages=(
@@ -17,6 +20,11 @@ packages=(
   pybind11-dev python3-pybind11 python3-numpy python3-pytest  # the Python binding (python/)
   python3-torch python3-venv python3-pip  # its PyTorch example, and pip install ./python
 )
+case "${1:-}" in
+  "") ;;
+  --browser) packages+=(chromium) ;;
+  *) echo "usage: scripts/install-deps.sh [--browser]" >&2; exit 2 ;;
+esac
 
 missing=()
 for p in "${packages[@]}"; do

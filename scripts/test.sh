@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds (warnings are errors), and runs the whole test suite: the
-# C++ tests, the Python binding's tests, then a short smoke of every fuzz target
-# (docs/reliability.md has the long runs).
+# C++ tests, the Python binding's tests, the episode viewer's tests in Chromium (tests/web),
+# then a short smoke of every fuzz target (docs/reliability.md has the long runs).
 #   FFR_SANITIZE=1       builds and tests with AddressSanitizer and UBSan instead, in build-sanitize/;
 #   FFR_SANITIZE=thread  builds with ThreadSanitizer in build-tsan/ and runs the tests that use
 #                        threads: the thread pool, BatchEnv and training.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-"$root/scripts/install-deps.sh"
+"$root/scripts/install-deps.sh" --browser
 sanitize=${FFR_SANITIZE:-0}
 case "$sanitize" in
   0)
@@ -16,6 +16,7 @@ case "$sanitize" in
     # The Python binding's tests, on Debian's interpreter (docs/python.md).
     PYTHONPATH="$root/build/python" FFR_SOURCE_DIR="$root" /usr/bin/python3 -m pytest -q -p no:cacheprovider \
       "$root/python/tests"
+    "$root/tests/web/run.sh" "$root/build"
     "$root/scripts/fuzz.sh" all "${FFR_FUZZ_SECONDS:-20}"
     ;;
   1)
