@@ -221,6 +221,20 @@ describe('ffr view in Chromium', () => {
     await new Promise((resolve) => setTimeout(resolve, 300));
     assert.equal((await shown(page)).step, paused.step, 'space pauses');
     assert.equal(paused.hash, `#step=${paused.step}`);
+    // The buttons do what the keys do.
+    await page.click('#forward');
+    assert.equal((await shown(page)).step, paused.step + 1);
+    await page.click('#back');
+    await page.click('#back');
+    assert.equal((await shown(page)).step, paused.step - 1);
+    // With loop on, playback past the last step starts again from the first.
+    await page.click('#loop');
+    await page.click('#last');
+    await page.click('#back');
+    await page.click('#play');
+    await new Promise((resolve) => setTimeout(resolve, 700));
+    const looped = await page.evaluate(() => [window.ffrViewer.view.playing, Math.floor(window.ffrViewer.view.time)]);
+    assert.ok(looped[0] && looped[1] < last - 1, `still playing from the start, at step ${looped[1]} of ${last}`);
     assert.deepEqual(errors, []);
   });
 
