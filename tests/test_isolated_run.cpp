@@ -110,5 +110,28 @@ TEST(IsolatedRun, AHungJobIsKilledAtTheLimit) {
   EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(30));
 }
 
+TEST(IsolatedRun, AJobThatSpinsIsStoppedAtItsCpuLimit) {
+  const auto start = std::chrono::steady_clock::now();
+  std::string refusal;
+  try {
+    // A volatile read each turn: the compiler cannot drop the loop.
+    static volatile bool spinning = true;
+    run_isolated([] { while (spinning) {} }, "cannot read 'x'", kLimit, kBudget,
+                 std::chrono::seconds(1));
+  } catch (const Error& e) {
+    refusal = e.what();
+  }
+  EXPECT_EQ(refusal, "cannot read 'x': the process that read it used more than 1 s of CPU time");
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(30));
+  // A job that sleeps uses no CPU: the wall limit is what stops it, and a crash stays a crash.
+  EXPECT_EQ(error_of([] { std::this_thread::sleep_for(std::chrono::seconds(3)); }, std::chrono::seconds(1)),
+            "cannot read 'x': the process that read it did not finish within 1 s");
+  try {
+    run_isolated([] { std::raise(SIGKILL); }, "cannot read 'x'", kLimit, kBudget, std::chrono::seconds(5));
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("it crashed the process that read it (Killed)"));
+  }
+}
+
 }  // namespace
 }  // namespace ffr

@@ -28,13 +28,19 @@ using hdf5::Id;
 
 constexpr char kFormat[] = "ffr-demonstrations";
 constexpr int kFormatVersion = 1;
-/// How long the isolated first read may take: 10 s, plus 1 s per MB of file. A child still
-/// busy after that has hung; fuzzing found a malformed 39 KB file that kept libhdf5 busy
-/// for minutes.
-std::chrono::seconds read_time_limit(const std::string& path) {
+/// How long the isolated first read may take: 2 s of CPU time, plus 1 s per MB of file.
+/// Fuzzing found malformed 39 KB files on which libhdf5 1.10 spins (in its global heap,
+/// reading a string attribute) until it is stopped; a real read of such a file takes
+/// 0.3 s under AddressSanitizer. The wall-clock limit, 60 s plus 1 s per MB, is only for
+/// a child that is blocked: on a loaded machine wall time says little about the reader.
+struct ReadLimits {
+  std::chrono::seconds cpu, wall;
+};
+ReadLimits read_limits(const std::string& path) {
   std::error_code ec;
   const std::uintmax_t bytes = fs::file_size(path, ec);
-  return std::chrono::seconds(10 + (ec ? 0 : static_cast<long>(bytes / 1'000'000)));
+  const long megabytes = ec ? 0 : static_cast<long>(bytes / 1'000'000);
+  return {std::chrono::seconds(2 + megabytes), std::chrono::seconds(60 + megabytes)};
 }
 
 /// Plays one episode, keeping every step's observation, the emitted actions and the
@@ -362,8 +368,9 @@ Dataset read_dataset(const std::string& path) {
   // libhdf5 crashes on some malformed files (fuzzing found two places, docs/reliability.md),
   // so a first read in a child process turns a crash into an Error; it costs one more read.
   // The arrays are the file's contents, compressed: allow for their expansion.
-  run_isolated([&] { read_in_process(path); }, "cannot read dataset '" + path + "'", read_time_limit(path),
-               read_budget(path, 16));
+  const ReadLimits limits = read_limits(path);
+  run_isolated([&] { read_in_process(path); }, "cannot read dataset '" + path + "'", limits.wall, read_budget(path, 16),
+               limits.cpu);
   return read_in_process(path);
 }
 

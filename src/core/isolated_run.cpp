@@ -39,7 +39,8 @@ std::uint64_t data_bytes() {
   return 0;
 }
 
-[[noreturn]] void child_main(const std::function<void()>& job, std::uint64_t memory_budget, int report) {
+[[noreturn]] void child_main(const std::function<void()>& job, std::uint64_t memory_budget,
+                             std::chrono::seconds cpu_limit, int report) {
   const int null = ::open("/dev/null", O_WRONLY);
   if (null >= 0) ::dup2(null, STDERR_FILENO);
   // A crash kills the child outright: the handlers it inherited (a sanitizer's, a fuzzer's)
@@ -55,6 +56,12 @@ std::uint64_t data_bytes() {
   if (const std::uint64_t have = data_bytes(); have > 0) {
     const rlimit cap{have + memory_budget, have + memory_budget};
     ::setrlimit(RLIMIT_DATA, &cap);
+  }
+  // SIGXCPU, which ends the child, at the limit; SIGKILL a second later should it be caught.
+  if (cpu_limit != std::chrono::seconds::max()) {
+    const auto seconds = static_cast<rlim_t>(cpu_limit.count());
+    const rlimit cap{seconds, seconds + 1};
+    ::setrlimit(RLIMIT_CPU, &cap);
   }
   int code = kReturned;
   std::string message;
@@ -101,7 +108,7 @@ bool read_until_closed(int fd, std::chrono::steady_clock::time_point deadline, s
 }  // namespace
 
 void run_isolated(const std::function<void()>& job, const std::string& what, std::chrono::seconds limit,
-                  std::uint64_t memory_budget) {
+                  std::uint64_t memory_budget, std::chrono::seconds cpu_limit) {
   int report[2];
   if (::pipe2(report, O_CLOEXEC) != 0) throw Error(what + ": cannot create a pipe: " + std::strerror(errno));
   const pid_t child = ::fork();
@@ -113,7 +120,7 @@ void run_isolated(const std::function<void()>& job, const std::string& what, std
   }
   if (child == 0) {
     ::close(report[0]);
-    child_main(job, memory_budget, report[1]);
+    child_main(job, memory_budget, cpu_limit, report[1]);
   }
   ::close(report[1]);
   std::string message;
@@ -121,7 +128,8 @@ void run_isolated(const std::function<void()>& job, const std::string& what, std
   ::close(report[0]);
   if (!finished) ::kill(child, SIGKILL);
   int status = 0;
-  while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
+  rusage usage{};
+  while (::wait4(child, &status, 0, &usage) < 0 && errno == EINTR) {
   }
   if (!finished) {
     throw Error(what + ": the process that read it did not finish within " + std::to_string(limit.count()) + " s");
@@ -129,6 +137,14 @@ void run_isolated(const std::function<void()>& job, const std::string& what, std
   if (WIFEXITED(status) && WEXITSTATUS(status) == kReturned) return;
   if (WIFEXITED(status) && WEXITSTATUS(status) == kThrewError) throw Error(message);
   if (WIFEXITED(status) && WEXITSTATUS(status) == kThrewOther) throw Error(what + ": " + message);
+  const double cpu_seconds = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+                             1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+  // Only RLIMIT_CPU sends SIGXCPU; its hard limit sends SIGKILL a second later.
+  if (WIFSIGNALED(status) && (WTERMSIG(status) == SIGXCPU ||
+                              (WTERMSIG(status) == SIGKILL && cpu_seconds >= static_cast<double>(cpu_limit.count())))) {
+    throw Error(what + ": the process that read it used more than " + std::to_string(cpu_limit.count()) +
+                " s of CPU time");
+  }
   const std::string how = WIFSIGNALED(status) ? std::string(strsignal(WTERMSIG(status)))
                                               : "exit status " + std::to_string(WEXITSTATUS(status));
   throw Error(what + ": it crashed the process that read it (" + how + ")");
