@@ -110,12 +110,13 @@ TEST(IsolatedRun, AHungJobIsKilledAtTheLimit) {
   EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(30));
 }
 
+// Read each turn of a spinning job's loop: volatile, so the compiler cannot drop the loop.
+volatile bool spinning = true;
+
 TEST(IsolatedRun, AJobThatSpinsIsStoppedAtItsCpuLimit) {
   const auto start = std::chrono::steady_clock::now();
   std::string refusal;
   try {
-    // A volatile read each turn: the compiler cannot drop the loop.
-    static volatile bool spinning = true;
     run_isolated([] { while (spinning) {} }, "cannot read 'x'", kLimit, kBudget,
                  std::chrono::seconds(1));
   } catch (const Error& e) {
@@ -128,8 +129,19 @@ TEST(IsolatedRun, AJobThatSpinsIsStoppedAtItsCpuLimit) {
             "cannot read 'x': the process that read it did not finish within 1 s");
   try {
     run_isolated([] { std::raise(SIGKILL); }, "cannot read 'x'", kLimit, kBudget, std::chrono::seconds(5));
+    ADD_FAILURE() << "a killed child read as a success";
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), HasSubstr("it crashed the process that read it (Killed)"));
+  }
+  // A reader that ignores SIGXCPU meets the hard limit, a second later.
+  try {
+    run_isolated([] {
+      std::signal(SIGXCPU, SIG_IGN);
+      while (spinning) {}
+    }, "cannot read 'x'", kLimit, kBudget, std::chrono::seconds(1));
+    ADD_FAILURE() << "a spinning child read as a success";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "cannot read 'x': the process that read it used more than 1 s of CPU time");
   }
 }
 

@@ -45,7 +45,10 @@ std::uint64_t data_bytes() {
   if (null >= 0) ::dup2(null, STDERR_FILENO);
   // A crash kills the child outright: the handlers it inherited (a sanitizer's, a fuzzer's)
   // would report it, or save the input, as if the parent had crashed.
-  for (int crash : {SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT}) std::signal(crash, SIG_DFL);
+  for (int crash : {SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT, SIGXCPU}) std::signal(crash, SIG_DFL);
+  // Those end in a core dump by default: not one per malformed file in the user's folder.
+  const rlimit no_core{0, 0};
+  ::setrlimit(RLIMIT_CORE, &no_core);
   // Likewise a sanitizer's report in the child: libFuzzer's death callback would save the
   // input as a crash of the fuzzer, which only sees the child's exit status.
   if (__sanitizer_set_death_callback != nullptr) __sanitizer_set_death_callback(nullptr);
@@ -58,9 +61,11 @@ std::uint64_t data_bytes() {
     ::setrlimit(RLIMIT_DATA, &cap);
   }
   // SIGXCPU, which ends the child, at the limit; SIGKILL a second later should it be caught.
-  if (cpu_limit != std::chrono::seconds::max()) {
+  // Within the hard limit the process inherited, which it cannot raise.
+  rlimit inherited{};
+  if (cpu_limit != std::chrono::seconds::max() && ::getrlimit(RLIMIT_CPU, &inherited) == 0) {
     const auto seconds = static_cast<rlim_t>(cpu_limit.count());
-    const rlimit cap{seconds, seconds + 1};
+    const rlimit cap{std::min(seconds, inherited.rlim_max), std::min(seconds + 1, inherited.rlim_max)};
     ::setrlimit(RLIMIT_CPU, &cap);
   }
   int code = kReturned;
@@ -129,8 +134,11 @@ void run_isolated(const std::function<void()>& job, const std::string& what, std
   if (!finished) ::kill(child, SIGKILL);
   int status = 0;
   rusage usage{};
-  while (::wait4(child, &status, 0, &usage) < 0 && errno == EINTR) {
+  pid_t waited;
+  while ((waited = ::wait4(child, &status, 0, &usage)) < 0 && errno == EINTR) {
   }
+  // Without the child's status nothing says the read succeeded (ECHILD when SIGCHLD is ignored).
+  if (waited < 0) throw Error(what + ": cannot wait for the process that read it: " + std::strerror(errno));
   if (!finished) {
     throw Error(what + ": the process that read it did not finish within " + std::to_string(limit.count()) + " s");
   }
@@ -140,8 +148,9 @@ void run_isolated(const std::function<void()>& job, const std::string& what, std
   const double cpu_seconds = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
                              1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
   // Only RLIMIT_CPU sends SIGXCPU; its hard limit sends SIGKILL a second later.
-  if (WIFSIGNALED(status) && (WTERMSIG(status) == SIGXCPU ||
-                              (WTERMSIG(status) == SIGKILL && cpu_seconds >= static_cast<double>(cpu_limit.count())))) {
+  if (WIFSIGNALED(status) &&
+      (WTERMSIG(status) == SIGXCPU ||
+       (WTERMSIG(status) == SIGKILL && cpu_seconds >= static_cast<double>(cpu_limit.count()) + 1.0))) {
     throw Error(what + ": the process that read it used more than " + std::to_string(cpu_limit.count()) +
                 " s of CPU time");
   }
