@@ -3,6 +3,7 @@
 
 #include "analysis/rollout_output.hpp"
 #include "commands.hpp"
+#include "core/file_io.hpp"
 #include "env/controller.hpp"
 #include "env/observation.hpp"
 #include "learn/policy.hpp"
@@ -43,7 +44,7 @@ void EvalCommand::operator()() const {
   const OutputLock claim = claim_output_dir(dir, overwrite.existing());
   RolloutOptions opts = ro;
   opts.record = render;
-  opts.controller = std::filesystem::path(run_dir).filename().string();
+  opts.controller = folder_name(run_dir);
   const std::unique_ptr<Controller> reference = beside.empty() ? nullptr : make_controller(beside);
   const RolloutResult result = run_rollout(task, s, controller, opts, true);
   std::printf("policy %s · task %s · %s · seed %llu\n", file.c_str(), task->name.c_str(),

@@ -26,7 +26,6 @@ void ViewCommand::operator()() const {
     std::string label = record.controller.empty() ? std::filesystem::path(file).filename().string() : record.controller;
     runs.push_back({std::move(label), file, {std::move(record)}});
   }
-  check_viewer_runs(runs);
   const OutputLock claim = claim_output_file(out, overwrite.existing());
   write_viewer(runs, std::filesystem::path(out).stem().string(), out);
   std::printf("wrote %s (%zu episode%s side by side; open it in a browser)\n", out.c_str(), runs.size(),

@@ -13,12 +13,14 @@ if(NOT clash EQUAL -1)
 endif()
 # GCC takes string literals of any length, but split at the data marker so that the
 # writer can put the data in between without searching the page.
-string(FIND "${page}" "/*@DATA@*/" at)
+set(marker "/*@DATA@*/")
+string(LENGTH "${marker}" marker_length)
+string(FIND "${page}" "${marker}" at)
 if(at EQUAL -1)
   message(FATAL_ERROR "viewer.html has no /*@DATA@*/ marker")
 endif()
 string(SUBSTRING "${page}" 0 ${at} before)
-math(EXPR after_start "${at} + 10")
+math(EXPR after_start "${at} + ${marker_length}")
 string(SUBSTRING "${page}" ${after_start} -1 after)
 file(WRITE "${OUTPUT}.tmp" "// Generated from src/render/viewer/ by cmake/EmbedViewer.cmake; do not edit.\n"
   "#include \"render/viewer_page.hpp\"\n\n"

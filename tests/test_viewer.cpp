@@ -92,10 +92,14 @@ TEST(Viewer, RefusesRunsThatCannotPlaySideBySide) {
   EpisodeRecord moved = episode("r2t", 3);
   moved.goals[1] = Vec2(2, 0);
   EXPECT_THAT(refusal({{"greedy", "a.json", {episode("r2t", 3)}}, {"idle", "b.json", {moved}}}),
-              HasSubstr("different tasks"));
+              HasSubstr("b.json and a.json both play r2t, but to different goals"));
   EXPECT_THAT(refusal({{"greedy", "a.json", {episode("r2t", 3)}},
                        {"idle", "b.json", {episode("r2t", 3), episode("r2t", 3)}}}),
               HasSubstr("b.json has 2 episodes and a.json 1"));
+  EpisodeRecord slower = episode("r2t", 3);
+  slower.dt = 0.2;
+  EXPECT_THAT(refusal({{"greedy", "a.json", {episode("r2t", 3)}}, {"idle", "b.json", {slower}}}),
+              HasSubstr("cannot play side by side on one timeline: b.json has dt = 0.2"));
   EpisodeRecord shuffled = episode("r2t", 3);
   std::swap(shuffled.frames[1], shuffled.frames[2]);
   EXPECT_THAT(refusal({{"greedy", "a.json", {shuffled}}}), HasSubstr("a.json: frame 2 is at step 1, not after step 2"));

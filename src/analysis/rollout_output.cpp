@@ -1,7 +1,6 @@
 #include "analysis/rollout_output.hpp"
 
 #include <cstdio>
-#include <filesystem>
 #include <sstream>
 
 #include "core/file_io.hpp"
@@ -47,7 +46,7 @@ void render_rollout(const std::string& dir, const RolloutResult& result, const R
     if (r == nullptr || r->records.empty()) continue;
     runs.push_back({r->records.front().controller, dir, r->records});
   }
-  if (!runs.empty()) write_viewer(runs, std::filesystem::path(dir).filename().string(), dir + "/view.html");
+  if (!runs.empty()) write_viewer(runs, folder_name(dir), dir + "/view.html");
 }
 
 }  // namespace ffr

@@ -74,6 +74,11 @@ nlohmann::json read_json(const std::string& path) {
   }
 }
 
+std::string folder_name(const std::string& dir) {
+  const fs::path path(dir);
+  return (path.has_filename() ? path : path.parent_path()).filename().string();
+}
+
 void ensure_writable_dir(const std::string& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);

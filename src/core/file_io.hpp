@@ -16,6 +16,9 @@ std::string read_file(const std::string& path);
 /// Reads and parses a JSON file; throws Error with the file, line and column on bad JSON.
 nlohmann::json read_json(const std::string& path);
 
+/// The last name of a folder's path, a trailing separator or not: "runs/demo/" gives "demo".
+std::string folder_name(const std::string& dir);
+
 /// Creates `dir` (and parents) and checks that a file can be written in it.
 void ensure_writable_dir(const std::string& dir);
 

@@ -41,7 +41,9 @@ T get_or(const nlohmann::json& j, const char* key, const std::string& where, T f
 std::vector<float> floats(const std::vector<double>& values, const char* key, const std::string& where) {
   std::vector<float> out;
   for (double v : values) {
-    if (!(std::abs(v) <= std::numeric_limits<float>::max())) throw Error(where + ": '" + key + "' holds " + std::to_string(v) + ", which does not fit a float");
+    if (!(std::abs(v) <= std::numeric_limits<float>::max())) {
+      throw Error(where + ": '" + key + "' holds a number that does not fit a float");
+    }
     out.push_back(static_cast<float>(v));
   }
   return out;

@@ -75,10 +75,22 @@ void check_viewer_runs(const std::vector<ViewerRun>& runs) {
     for (std::size_t k = 0; k < run.episodes.size(); ++k) {
       const EpisodeRecord& e = run.episodes[k];
       const EpisodeRecord& reference = first.episodes[k];
-      if (e.task != reference.task || e.goals != reference.goals) {
-        throw Error("episodes of different tasks cannot play side by side: " + run.source + " plays " + e.task +
-                    " with " + std::to_string(e.size()) + " modules, " + first.source + " " + reference.task +
-                    " with " + std::to_string(reference.size()));
+      const std::string which = run.episodes.size() > 1 ? " (episode " + std::to_string(k) + ")" : "";
+      if (e.task != reference.task || e.size() != reference.size()) {
+        throw Error("episodes of different tasks cannot play side by side: " + run.source + which + " plays " +
+                    e.task + " with " + std::to_string(e.size()) + " modules, " + first.source + " " +
+                    reference.task + " with " + std::to_string(reference.size()));
+      }
+      if (e.goals != reference.goals || e.target_parents != reference.target_parents) {
+        throw Error("episodes of different tasks cannot play side by side: " + run.source + which + " and " +
+                    first.source + " both play " + e.task + ", but to different goals");
+      }
+      // One timeline: a step must last as long, and the modules be as large, in every panel.
+      if (e.dt != reference.dt || e.radius != reference.radius) {
+        throw Error("episodes cannot play side by side on one timeline: " + run.source + which +
+                    " has dt = " + std::to_string(e.dt) + " and radius " + std::to_string(e.radius) + ", " +
+                    first.source + " dt = " + std::to_string(reference.dt) + " and radius " +
+                    std::to_string(reference.radius));
       }
       for (std::size_t f = 1; f < e.frames.size(); ++f) {
         if (e.frames[f].step <= e.frames[f - 1].step) {
