@@ -22,7 +22,12 @@ packages=(
 )
 case "${1:-}" in
   "") ;;
-  --browser) packages+=(chromium) ;;
+  # Node.js and npm drive the browser (puppeteer-core, tests/web); Debian's only where the
+  # machine has none of its own, which a Debian package would fight with.
+  --browser)
+    packages+=(chromium)
+    command -v npm >/dev/null || packages+=(nodejs npm)
+    ;;
   *) echo "usage: scripts/install-deps.sh [--browser]" >&2; exit 2 ;;
 esac
 

@@ -7,7 +7,7 @@ import { mkdtempSync, readFileSync, writeFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { pathToFileURL } from 'node:url';
-import { after, before, describe, it } from 'node:test';
+import { after, afterEach, before, describe, it } from 'node:test';
 import puppeteer from 'puppeteer-core';
 
 const ffr = process.env.FFR_BIN;
@@ -62,9 +62,15 @@ after(async () => {
   rmSync(work, { recursive: true, force: true });
 });
 
-// Opens a page and collects everything it reports as an error.
+// Opens a page and collects everything it reports as an error. Each test's pages are
+// closed after it, so that none goes on playing beside the next test's.
+const opened = [];
+afterEach(async () => {
+  await Promise.all(opened.splice(0).map((page) => page.close()));
+});
 async function open(file, hash = '') {
   const page = await browser.newPage();
+  opened.push(page);
   const errors = [];
   page.on('console', (message) => { if (message.type() === 'error') errors.push(message.text()); });
   page.on('pageerror', (error) => errors.push(String(error)));
@@ -79,6 +85,7 @@ const pixel = (page, panel, x, y) => page.evaluate((p, wx, wy) => {
   const data = window.ffrViewer.canvas(p).getContext('2d').getImageData(Math.round(cx), Math.round(cy), 1, 1).data;
   return [data[0], data[1], data[2]];
 }, panel, x, y);
+const pageData = (page) => page.evaluate(() => JSON.parse(document.getElementById('ffr-data').textContent));
 const rgb = (hex) => [1, 3, 5].map((k) => parseInt(hex.slice(k, k + 2), 16));
 const frameAt = (episode, step) => episode.frames.filter((f) => f.step <= step).at(-1);
 const inspector = (page) => page.evaluate(() => Object.fromEntries(
@@ -89,10 +96,10 @@ const shown = (page) => page.evaluate(() => ({
 }));
 
 // The fill a module at its recorded position must have under "colour by state".
-function expectedFill(episode, frame, i, palette) {
+function expectedFill(episode, frame, i, { palette, at_goal_distance: atGoal }) {
   if (frame.terminated.includes(i)) return rgb(palette.terminated.fill);
   const [gx, gy] = episode.goals[i];
-  if (Math.hypot(frame.x[i] - gx, frame.y[i] - gy) <= 0.25) return rgb(palette.at_goal.fill);
+  if (Math.hypot(frame.x[i] - gx, frame.y[i] - gy) <= atGoal) return rgb(palette.at_goal.fill);
   return rgb(palette.moving.fill);
 }
 // Modules whose centre no other module's disk or ring covers.
@@ -111,8 +118,9 @@ function clearModules(frame) {
 describe('ffr view in Chromium', () => {
   it('draws each module at its recorded position when seeking', async () => {
     const { page, errors } = await open(greedyPage);
-    const palette = await page.evaluate(() => JSON.parse(document.getElementById('ffr-data').textContent).palette);
-    assert.deepEqual(rgb(palette.moving.fill), [70, 130, 180], 'the film strips\' steel blue');
+    const data = await pageData(page);
+    assert.deepEqual(rgb(data.palette.moving.fill), [70, 130, 180], 'the film strips\' steel blue');
+    assert.equal(data.at_goal_distance, 0.25, 'the film strips\' at-goal distance');
     const last = greedy.frames.at(-1).step;
     for (const step of [0, Math.floor(last / 2), last]) {
       await page.evaluate((s) => window.ffrViewer.seek(s), step);
@@ -120,16 +128,15 @@ describe('ffr view in Chromium', () => {
       const modules = clearModules(frame);
       assert.ok(modules.length >= 6, `step ${step}: too few modules stand clear to be checked`);
       for (const i of modules) {
-        assert.deepEqual(await pixel(page, 0, frame.x[i], frame.y[i]), expectedFill(greedy, frame, i, palette),
+        assert.deepEqual(await pixel(page, 0, frame.x[i], frame.y[i]), expectedFill(greedy, frame, i, data),
           `module ${i} at step ${step}`);
       }
     }
     // Where a module was at step 0 and no longer is, the background or a ghost shows.
     const start = greedy.frames[0], end = greedy.frames.at(-1);
     const moved = clearModules(start).find((i) => end.x.every((x, j) => Math.hypot(start.x[i] - x, start.y[i] - end.y[j]) > 0.8));
-    if (moved !== undefined) {
-      assert.notDeepEqual(await pixel(page, 0, start.x[moved], start.y[moved]), expectedFill(greedy, start, moved, palette));
-    }
+    assert.ok(moved !== undefined, 'some module must leave its start for the check');
+    assert.notDeepEqual(await pixel(page, 0, start.x[moved], start.y[moved]), expectedFill(greedy, start, moved, data));
     assert.deepEqual(errors, []);
   });
 
@@ -167,7 +174,7 @@ describe('ffr view in Chromium', () => {
     await ticks.at(-1).click();
     assert.deepEqual(await shown(page), { step: event.step, module: event.cause, hash: `#step=${event.step}&module=${event.cause}` });
     const colour = await page.evaluate((e) => getComputedStyle(e).backgroundColor, ticks.at(-1));
-    const palette = await page.evaluate(() => JSON.parse(document.getElementById('ffr-data').textContent).palette);
+    const { palette } = await pageData(page);
     assert.equal(colour, `rgb(${rgb(palette[event.kind]).join(', ')})`);
     // The ring is drawn at the cause, at the conflict's step.
     const frame = frameAt(greedy, event.step);
@@ -213,11 +220,12 @@ describe('ffr view in Chromium', () => {
     assert.equal((await shown(page)).step, 0);
     await page.select('#speed', '4');
     await page.keyboard.press(' ');
-    await new Promise((resolve) => setTimeout(resolve, 600));
-    assert.ok(await page.evaluate(() => window.ffrViewer.view.playing), 'space starts playback');
+    // Wait for playback to pass step 5, however slowly the machine answers.
+    await page.waitForFunction(() => window.ffrViewer.view.time >= 5, { timeout: 20000 });
     await page.keyboard.press(' ');
     const paused = await shown(page);
-    assert.ok(paused.step > 5, `at 4x, 0.6 s of playback passes about 24 steps, not ${paused.step}`);
+    assert.ok(paused.step >= 5, `space started playback (step ${paused.step})`);
+    assert.equal(await page.evaluate(() => window.ffrViewer.view.playing), false);
     await new Promise((resolve) => setTimeout(resolve, 300));
     assert.equal((await shown(page)).step, paused.step, 'space pauses');
     assert.equal(paused.hash, `#step=${paused.step}`);
@@ -227,14 +235,14 @@ describe('ffr view in Chromium', () => {
     await page.click('#back');
     await page.click('#back');
     assert.equal((await shown(page)).step, paused.step - 1);
-    // With loop on, playback past the last step starts again from the first.
+    // With loop on, playback past the last step starts again from the first: playing from
+    // last - 1, the view can only come to step 5 or less by wrapping round.
     await page.click('#loop');
     await page.click('#last');
     await page.click('#back');
     await page.click('#play');
-    await new Promise((resolve) => setTimeout(resolve, 700));
-    const looped = await page.evaluate(() => [window.ffrViewer.view.playing, Math.floor(window.ffrViewer.view.time)]);
-    assert.ok(looped[0] && looped[1] < last - 1, `still playing from the start, at step ${looped[1]} of ${last}`);
+    await page.waitForFunction(() => window.ffrViewer.view.playing && window.ffrViewer.view.time <= 5,
+      { timeout: 20000 });
     assert.deepEqual(errors, []);
   });
 
@@ -243,14 +251,14 @@ describe('ffr view in Chromium', () => {
     assert.equal(await page.evaluate(() => window.ffrViewer.panels), 2);
     const lastStep = Math.max(greedy.frames.at(-1).step, idle.frames.at(-1).step);
     assert.equal(await page.evaluate(() => window.ffrViewer.lastStep()), lastStep);
-    const palette = await page.evaluate(() => JSON.parse(document.getElementById('ffr-data').textContent).palette);
+    const data = await pageData(page);
     for (const step of [5, greedy.frames.at(-1).step, lastStep]) {
       await page.evaluate((s) => window.ffrViewer.seek(s), step);
       for (const [p, episode] of [[0, greedy], [1, idle]]) {
         const frame = frameAt(episode, step);
         assert.equal((await page.evaluate((q, s) => window.ffrViewer.frame(q, s).step, p, step)), frame.step);
         for (const i of clearModules(frame).slice(0, 4)) {
-          assert.deepEqual(await pixel(page, p, frame.x[i], frame.y[i]), expectedFill(episode, frame, i, palette),
+          assert.deepEqual(await pixel(page, p, frame.x[i], frame.y[i]), expectedFill(episode, frame, i, data),
             `panel ${p}, module ${i}, step ${step}`);
         }
       }

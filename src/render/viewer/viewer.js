@@ -22,25 +22,19 @@ class Episode {
     this.record = record;
     this.label = label;
     this.n = record.modules;
-    this.frames = record.frames;
+    this.frames = record.frames;  // in increasing step order (ffr view checks it)
     this.lastStep = this.frames[this.frames.length - 1].step;
-    this.byStep = new Map(this.frames.map((f, k) => [f.step, k]));
     this.events = record.events;
-    this.coordinationRange = [Infinity, -Infinity];
-    for (const f of this.frames) {
-      for (const c of f.coordination || []) {
-        this.coordinationRange[0] = Math.min(this.coordinationRange[0], c);
-        this.coordinationRange[1] = Math.max(this.coordinationRange[1], c);
-      }
-    }
   }
+  // The last frame at or before `step`: a binary search, as a record need not hold every step.
   frame(step) {
-    const s = Math.min(Math.max(step, this.frames[0].step), this.lastStep);
-    for (let t = s; t >= this.frames[0].step; --t) {
-      const k = this.byStep.get(t);
-      if (k !== undefined) return this.frames[k];
+    let lo = 0, hi = this.frames.length - 1;
+    while (lo < hi) {
+      const mid = (lo + hi + 1) >> 1;
+      if (this.frames[mid].step <= step) lo = mid;
+      else hi = mid - 1;
     }
-    return this.frames[0];
+    return this.frames[lo];
   }
   conflictsCausedBy(i, upToStep = Infinity) {
     return this.events.filter((e) => e.cause === i && e.step <= upToStep);
@@ -125,7 +119,7 @@ class Panel {
     if (view.colourBy === 'coordination') {
       const c = frame.coordination ? frame.coordination[i] : undefined;
       if (c === undefined) return [palette.terminated.fill, palette.terminated.outline];
-      const [lo, hi] = e.coordinationRange;
+      const [lo, hi] = coordinationRange;
       const u = hi > lo ? (c - lo) / (hi - lo) : 0.5;
       return [mix(palette.coordination_low, palette.coordination_high, u), palette.moving.outline];
     }
@@ -172,13 +166,14 @@ class Panel {
     c.strokeStyle = palette.trail;
     c.lineWidth = Math.max(1, radius * 0.1);
     c.beginPath();
+    const trail = [];
+    for (let s = Math.max(0, step - TRAIL_STEPS); s <= step; ++s) trail.push(e.frame(s));
     for (let i = 0; i < e.n; ++i) {
-      for (let s = Math.max(0, step - TRAIL_STEPS); s <= step; ++s) {
-        const f = e.frame(s);
+      trail.forEach((f, k) => {
         const [x, y] = this.toCanvas(f.x[i], f.y[i]);
-        if (s === Math.max(0, step - TRAIL_STEPS)) c.moveTo(x, y);
+        if (k === 0) c.moveTo(x, y);
         else c.lineTo(x, y);
-      }
+      });
       c.lineTo(p[i][0], p[i][1]);
     }
     c.stroke();
@@ -255,11 +250,21 @@ const panels = runs.map((run) => new Panel(run, $('panels')));
 const stats = { frames: 0, drawMs: 0, loadMs: NaN };
 let episodes = [];
 let lastStep = 0;
+// The range of coordination inputs over every episode shown: one colour, one α, in every panel.
+let coordinationRange = [0, 0];
 
 function showEpisode(k) {
   view.episode = k;
   episodes = runs.map((run) => new Episode(run.episodes[k], run.label));
   lastStep = Math.max(...episodes.map((e) => e.lastStep));
+  coordinationRange = [Infinity, -Infinity];
+  for (const e of episodes) {
+    for (const f of e.frames) {
+      for (const c of f.coordination || []) {
+        coordinationRange = [Math.min(coordinationRange[0], c), Math.max(coordinationRange[1], c)];
+      }
+    }
+  }
   episodes.forEach((e, p) => panels[p].show(e));
   $('episode').value = String(k);
   $('scrub').max = String(lastStep);
@@ -296,21 +301,18 @@ function drawLegend() {
     : view.colourBy === 'coordination'
       ? [['lowest α', palette.coordination_low], ['highest α', palette.coordination_high]]
       : [['no conflict', palette.moving.fill], ['one', palette.few_conflicts], ['five or more', palette.collision]];
-  const items = entries.map(([name, colour]) => {
-    const item = element('span');
+  const item = (name, style) => {
+    const entry = element('span');
     const swatch = element('i');
-    swatch.style.background = colour;
-    item.append(swatch, name);
-    return item;
-  });
-  for (const kind of ['collision', 'disintegration', 'closure']) {
-    const item = element('span');
-    const swatch = element('i');
-    swatch.style.background = 'transparent';
-    swatch.style.border = `2px solid ${palette[kind]}`;
-    item.append(swatch, kind);
-    items.push(item);
-  }
+    Object.assign(swatch.style, style);
+    entry.append(swatch, name);
+    return entry;
+  };
+  const items = [
+    ...entries.map(([name, colour]) => item(name, { background: colour })),
+    ...['collision', 'disintegration', 'closure'].map((kind) =>
+      item(kind, { background: 'transparent', border: `2px solid ${palette[kind]}` })),
+  ];
   $('legend').replaceChildren(...items);
 }
 
@@ -436,6 +438,7 @@ function animate(now) {
 }
 
 function togglePlay() {
+  if (lastStep === 0) return;  // one frame: nothing to play
   if (!view.playing && Math.floor(view.time) >= lastStep) view.time = 0;
   view.playing = !view.playing;
   view.time = view.playing ? view.time : Math.floor(view.time);
@@ -459,7 +462,7 @@ $('forward').addEventListener('click', () => seek(Math.floor(view.time) + 1));
 $('first').addEventListener('click', () => seek(0));
 $('last').addEventListener('click', () => seek(lastStep));
 window.addEventListener('keydown', (event) => {
-  if (event.target instanceof HTMLSelectElement) return;
+  if (event.target instanceof HTMLSelectElement || event.ctrlKey || event.altKey || event.metaKey) return;
   const actions = {
     ' ': togglePlay,
     ArrowLeft: () => seek(Math.floor(view.time) - 1),
