@@ -61,6 +61,9 @@ TEST(Mpi, TwoRanksShareTheSweepAndWriteTheSerialCsv) {
   const Outcome parallel = shell(mpirun(2) + tiny_sweep(dir / "parallel"));
   ASSERT_EQ(parallel.status, 0) << parallel.output;
   EXPECT_THAT(parallel.output, HasSubstr("[rank 1/2] share done"));
+  // The root's summary counts every rank's share, not only its own pass after it (which
+  // evaluates greedy, the fourth evaluation).
+  EXPECT_THAT(parallel.output, HasSubstr("runs: 3 trained, 0 resumed, 0 reused · evaluations: 4 computed, 0 reused"));
   EXPECT_EQ(read_text(dir / "parallel" / "sweep.csv"), read_text(dir / "serial" / "sweep.csv"));
 
   // Rank 0 trained alphas -1 and 1 (items 0 and 2), rank 1 alpha 0; the root then reused all.

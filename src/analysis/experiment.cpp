@@ -141,7 +141,15 @@ bool Experiment::share(std::size_t items, const std::function<bool(std::size_t)>
       items, [&](std::size_t k) { return !stopped() && work(k); },
       [&] { return nlohmann::json{{"rank", group.rank()}, {"work", work_json(counts_)}, {"runs", runs_}}.dump(); });
   if (!shared.failure.empty()) throw RankFailure(shared.failure);
-  for (const std::string& report : shared.reports) ranks_.push_back(nlohmann::json::parse(report));
+  for (const std::string& report : shared.reports) {
+    ranks_.push_back(nlohmann::json::parse(report));
+    const nlohmann::json& done = ranks_.back().at("work");
+    shared_counts_.trained += done.at("trained").get<int>();
+    shared_counts_.resumed += done.at("resumed").get<int>();
+    shared_counts_.reused += done.at("reused").get<int>();
+    shared_counts_.evaluated += done.at("evaluated").get<int>();
+    shared_counts_.evaluations_reused += done.at("evaluations_reused").get<int>();
+  }
   halted_ = shared.stopped;
   // The root's own share is in ranks_; what follows at the root is counted afresh.
   counts_ = {};
@@ -149,9 +157,18 @@ bool Experiment::share(std::size_t items, const std::function<bool(std::size_t)>
   return !halted_ && group.is_root();
 }
 
+WorkCounts Experiment::counts() const {
+  if (ranks_.empty()) return counts_;
+  WorkCounts w = shared_counts_;
+  w.trained += counts_.trained;
+  w.resumed += counts_.resumed;
+  w.evaluated += counts_.evaluated;
+  return w;
+}
+
 AnalysisOutcome Experiment::unfinished() const {
   AnalysisOutcome outcome;
-  outcome.work = counts_;
+  outcome.work = counts();
   outcome.worker = !stopped() && !ProcessGroup::world().is_root();
   return outcome;
 }
@@ -337,7 +354,7 @@ void Experiment::finish(AnalysisOutcome& outcome, const std::string& name, const
   details["created"] = utc_timestamp();
   write_json_atomic((fs::path(out_) / "manifest.json").string(), details);
   outcome.plot = status;
-  outcome.work = counts_;
+  outcome.work = counts();
   outcome.complete = true;
 }
 

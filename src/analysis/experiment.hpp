@@ -129,7 +129,9 @@ class Experiment {
   bool stopped() const { return halted_ || stop_.load(); }
   bool show_progress() const { return show_progress_; }
   const std::string& out() const { return out_; }
-  const WorkCounts& counts() const { return counts_; }
+  /// What the analysis did. Under MPI, the ranks' shares summed: the root's pass after the
+  /// share reads their results back, so its reuse of them is not counted again.
+  WorkCounts counts() const;
 
  private:
   /// <out>/evaluations/<name>-<task>-n<modules>[-<change>].json: a reference's cache file.
@@ -142,7 +144,8 @@ class Experiment {
   std::optional<OutputLock> lock_;  ///< held by the root for the whole analysis
   const std::atomic<bool>& stop_;
   bool show_progress_;
-  WorkCounts counts_;
+  WorkCounts counts_;          ///< this process' work since the share (all of it without MPI)
+  WorkCounts shared_counts_;   ///< every rank's work in the share, summed
   nlohmann::json runs_ = nlohmann::json::array();
   nlohmann::json ranks_ = nlohmann::json::array();  ///< each rank's shared work, for the manifest
   bool halted_ = false;                             ///< a rank was stopped during share()
