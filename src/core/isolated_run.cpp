@@ -147,10 +147,12 @@ void run_isolated(const std::function<void()>& job, const std::string& what, std
   if (WIFEXITED(status) && WEXITSTATUS(status) == kThrewOther) throw Error(what + ": " + message);
   const double cpu_seconds = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
                              1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
-  // Only RLIMIT_CPU sends SIGXCPU; its hard limit sends SIGKILL a second later.
+  // Only RLIMIT_CPU sends SIGXCPU; its hard limit sends SIGKILL a second later. A child
+  // killed after using its soft limit had SIGXCPU ignored, so the hard limit killed it (the
+  // accounting can fall a tick short of the hard limit itself, so that is not the test).
   if (WIFSIGNALED(status) &&
       (WTERMSIG(status) == SIGXCPU ||
-       (WTERMSIG(status) == SIGKILL && cpu_seconds >= static_cast<double>(cpu_limit.count()) + 1.0))) {
+       (WTERMSIG(status) == SIGKILL && cpu_seconds >= static_cast<double>(cpu_limit.count())))) {
     throw Error(what + ": the process that read it used more than " + std::to_string(cpu_limit.count()) +
                 " s of CPU time");
   }
