@@ -184,6 +184,32 @@ class PyBatchEnv {
   std::unique_ptr<BatchEnv> env_;
 };
 
+/// One value per frame and module, (frames, N[, 2]), read by `field`; None when a frame
+/// lacks it (a record written before the field was kept).
+template <class T, int Width, class Field>
+py::object per_frame(const EpisodeRecord& r, Field field) {
+  const auto frames = static_cast<py::ssize_t>(r.frames.size());
+  const auto n = static_cast<py::ssize_t>(r.size());
+  for (const RecordedFrame& f : r.frames) {
+    if (static_cast<py::ssize_t>(field(f).size()) != n) return py::none();
+  }
+  std::vector<py::ssize_t> shape{frames, n};
+  if constexpr (Width > 1) shape.push_back(Width);
+  py::array_t<T> out(shape);
+  T* data = out.mutable_data();
+  for (const RecordedFrame& f : r.frames) {
+    for (const auto& value : field(f)) {
+      if constexpr (Width > 1) {
+        *data++ = static_cast<T>(value.x());
+        *data++ = static_cast<T>(value.y());
+      } else {
+        *data++ = static_cast<T>(value);
+      }
+    }
+  }
+  return out;
+}
+
 py::dict read_episode(const std::string& path) {
   require_file("episode", path);
   const EpisodeRecord r = episode_from_json(read_json(path), path);
@@ -225,6 +251,10 @@ py::dict read_episode(const std::string& path) {
   d["positions"] = positions;
   d["parents"] = parents;
   d["terminated"] = terminated;
+  d["controller"] = r.controller;
+  d["velocities"] = per_frame<double, 2>(r, [](const RecordedFrame& f) -> const auto& { return f.velocities; });
+  d["rewards"] = per_frame<float, 1>(r, [](const RecordedFrame& f) -> const auto& { return f.rewards; });
+  d["coordination"] = per_frame<float, 1>(r, [](const RecordedFrame& f) -> const auto& { return f.coordination; });
   d["events"] = events;
   d["metrics"] = metrics_dict(r.metrics);
   return d;

@@ -320,5 +320,7 @@ shapes = _Shapes()
 
 def read_episode(path):
     """An episode record (``ffr rollout``'s episodes/*.json) as numpy arrays: positions
-    (frames, N, 2), parents and terminated (frames, N), steps, goals, events, metrics."""
+    (frames, N, 2), parents and terminated (frames, N), steps, goals, events, metrics, and
+    what the viewer's inspector shows: velocities (frames, N, 2), rewards and coordination
+    (frames, N), each None in a record written before it was kept, and the controller."""
     return _core.read_episode(path)

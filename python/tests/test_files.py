@@ -42,6 +42,18 @@ def test_an_episode_record_reads_as_arrays(tmp_path):
     assert episode["terminated"].tolist() == [[False, False], [False, True]]
     assert episode["events"] == [{"step": 1, "kind": "collision", "cause": 1, "other": 0}]
     assert episode["metrics"]["conflicts"] == 1
+    assert episode["velocities"] is None and episode["rewards"] is None  # an older record
+    assert episode["controller"] == ""
+    for frame, v in zip(record["frames"], (0.5, -0.25)):
+        frame.update(vx=[v, 0.0], vy=[0.0, 1.0], reward=[v, 2.0], coordination=[0.1, 0.2])
+    record["controller"] = "greedy"
+    path.write_text(json.dumps(record))
+    episode = ffr.read_episode(str(path))
+    assert episode["controller"] == "greedy"
+    assert episode["velocities"].shape == (2, 2, 2)
+    assert episode["velocities"][1].tolist() == [[-0.25, 0.0], [0.0, 1.0]]
+    assert episode["rewards"].tolist() == [[0.5, 2.0], [-0.25, 2.0]]
+    assert episode["coordination"].shape == (2, 2)
     record["seed"] = 2.5
     path.write_text(json.dumps(record))
     with pytest.raises(ValueError, match="'seed' has the wrong type"):
