@@ -43,9 +43,9 @@ std::uint64_t data_bytes() {
                              std::chrono::seconds cpu_limit, int report) {
   const int null = ::open("/dev/null", O_WRONLY);
   if (null >= 0) ::dup2(null, STDERR_FILENO);
-  // A crash kills the child outright: the handlers it inherited (a sanitizer's, a fuzzer's)
-  // would report it, or save the input, as if the parent had crashed.
-  for (int crash : {SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT, SIGXCPU}) std::signal(crash, SIG_DFL);
+  // A crash, or the CPU limit's SIGXCPU, kills the child outright: the handlers it inherited
+  // (a sanitizer's, a fuzzer's) would report it, or save the input, as if the parent had crashed.
+  for (int handled : {SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT, SIGXCPU}) std::signal(handled, SIG_DFL);
   // Those end in a core dump by default: not one per malformed file in the user's folder.
   const rlimit no_core{0, 0};
   ::setrlimit(RLIMIT_CORE, &no_core);

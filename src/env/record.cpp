@@ -31,6 +31,17 @@ T get(const nlohmann::json& j, const char* key, const std::string& where) {
   }
 }
 
+/// `vectors` as two lists of rounded components, under the keys `x` and `y`.
+void write_components(nlohmann::json& j, const char* x, const char* y, const std::vector<Vec2>& vectors) {
+  nlohmann::json xs = nlohmann::json::array(), ys = nlohmann::json::array();
+  for (const Vec2& v : vectors) {
+    xs.push_back(rounded(v.x()));
+    ys.push_back(rounded(v.y()));
+  }
+  j[x] = std::move(xs);
+  j[y] = std::move(ys);
+}
+
 /// A key that older records lack: `fallback` when absent, else read as get() reads.
 template <class T>
 T get_or(const nlohmann::json& j, const char* key, const std::string& where, T fallback) {
@@ -73,22 +84,9 @@ nlohmann::json episode_to_json(const EpisodeRecord& r) {
   j["target_parents"] = r.target_parents;
   nlohmann::json frames = nlohmann::json::array();
   for (const RecordedFrame& f : r.frames) {
-    nlohmann::json x = nlohmann::json::array(), y = nlohmann::json::array();
-    for (const Vec2& p : f.positions) {
-      x.push_back(rounded(p.x()));
-      y.push_back(rounded(p.y()));
-    }
-    nlohmann::json frame = {{"step", f.step}, {"x", std::move(x)}, {"y", std::move(y)},
-                            {"parents", f.parents}, {"terminated", mask_to_json(f.terminated)}};
-    if (!f.velocities.empty()) {
-      nlohmann::json vx = nlohmann::json::array(), vy = nlohmann::json::array();
-      for (const Vec2& v : f.velocities) {
-        vx.push_back(rounded(v.x()));
-        vy.push_back(rounded(v.y()));
-      }
-      frame["vx"] = std::move(vx);
-      frame["vy"] = std::move(vy);
-    }
+    nlohmann::json frame = {{"step", f.step}, {"parents", f.parents}, {"terminated", mask_to_json(f.terminated)}};
+    write_components(frame, "x", "y", f.positions);
+    if (!f.velocities.empty()) write_components(frame, "vx", "vy", f.velocities);
     if (!f.rewards.empty()) frame["reward"] = f.rewards;
     if (!f.coordination.empty()) frame["coordination"] = f.coordination;
     frames.push_back(std::move(frame));
