@@ -285,6 +285,19 @@ TEST_F(Cli, TrainRefusesAnUnknownBaseAndAnInitFromOfAnotherLayout) {
   EXPECT_EQ(j["settings"]["learn"]["base"], "greedy");
 }
 
+TEST_F(Cli, APolicyThatObservesLatchStrainEvaluatesButIsNotExported) {
+  const std::string run = (dir_ / "strain").string();
+  const std::string tiny = " --modules 6 --steps 1 --set learn.worlds=1 --set learn.env_threads=1 --set episode.t_max=20";
+  ASSERT_EQ(ffr("train --algo ippo1 --set observation.latch_strain=true" + tiny + " --out " + run).status, 0);
+  const Outcome evaluated = ffr("eval --policy " + run + " --modules 6 --episodes 1");
+  EXPECT_EQ(evaluated.status, 0) << evaluated.output;
+  expect_error(ffr("train --algo ippo1 --init-from " + run + tiny + " --out " + (dir_ / "plain").string()),
+               "observes 79 values per module but this run observes 77");
+  expect_error(ffr("export --policy " + run + " --out " + (dir_ / "strain.ffrp").string()),
+               "observes its latches' strain (observation.latch_strain)");
+  EXPECT_FALSE(fs::exists(dir_ / "strain.ffrp"));
+}
+
 TEST_F(Cli, TrainFlagsReachTheSettingsTypedAndNamesAreCheckedByFlag) {
   expect_usage_error(ffr("train --algo ppo --out " + (dir_ / "x").string()),
                      "--algo: 'ppo' is unknown: use appo, ippo1, ippo2, mfppo, copo or fixed-alpha");

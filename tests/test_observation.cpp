@@ -97,6 +97,77 @@ TEST(Observation, OwnBlock) {
   EXPECT_FLOAT_EQ(o5[obs::kParent + 1], 2.9f);
 }
 
+// The hand state's latches: 0 -> 1, 2 -> 0, 4 -> 3, 5 -> 4.
+TEST(Observation, LatchStrainEntriesFollowTheNeighbourSlots) {
+  const HandState h;
+  ObservationSettings s;
+  s.neighbours = 2;
+  s.latch_strain = true;
+  ASSERT_EQ(observation_size(s), 13 + 2 * 8 + 2);
+  const std::vector<double> strain{0.4, 0.9, 1.7, 0.0, 0.2, 0.3};  // 1 and 3 are free: ignored
+  std::vector<float> out(h.positions.size() * observation_size(s), -7.0f);
+  SensedState state = h.view();
+  state.latch_strain = strain;
+  write_observations(state, s, 0.25, out);
+  const auto at = [&](int module, int entry) { return out[module * observation_size(s) + 13 + 16 + entry]; };
+  EXPECT_FLOAT_EQ(at(0, obs::kStrainOwn), 0.4f);
+  EXPECT_FLOAT_EQ(at(0, obs::kStrainChildren), 1.0f) << "2's latch read 1.7: it gave way, the sensor saturates";
+  EXPECT_EQ(at(1, obs::kStrainOwn), 0.0f) << "free";
+  EXPECT_FLOAT_EQ(at(1, obs::kStrainChildren), 0.4f);
+  EXPECT_FLOAT_EQ(at(2, obs::kStrainOwn), 1.0f);
+  EXPECT_EQ(at(2, obs::kStrainChildren), 0.0f) << "nothing holds onto 2";
+  EXPECT_FLOAT_EQ(at(3, obs::kStrainChildren), 0.2f);
+  EXPECT_FLOAT_EQ(at(4, obs::kStrainOwn), 0.2f);
+  EXPECT_FLOAT_EQ(at(4, obs::kStrainChildren), 0.3f);
+
+  // The rest of the vector is the one without the strains.
+  ObservationSettings plain = s;
+  plain.latch_strain = false;
+  const std::vector<float> without = observe(h, plain);
+  for (int i = 0; i < 6; ++i) {
+    for (int k = 0; k < observation_size(plain); ++k) {
+      EXPECT_EQ(out[i * observation_size(s) + k], without[i * observation_size(plain) + k]) << i << " " << k;
+    }
+  }
+}
+
+TEST(Observation, EnvReportsTheStrainOfALatchPulledApart) {
+  EnvSettings settings;
+  settings.task.name = "r2t";
+  settings.observation.latch_strain = true;
+  auto task = std::make_shared<Task>(make_task(settings.task, settings.world.radius));
+  Env env(task, settings);
+  env.reset(2);
+  const int n = env.size();
+  const int size = env.observation_size();
+  const int offset = strain_offset(settings.observation);
+  for (int i = 0; i < n; ++i) {
+    EXPECT_EQ(env.observations()[i * size + offset + obs::kStrainOwn], 0.0f) << "no step yet";
+  }
+  // Every module drives along +x except module `child`, which drives along -x: its latch is
+  // pulled apart, and its parent reads the same strain among the latches on it.
+  int child = -1;
+  for (int i = 0; i < n && child < 0; ++i) child = env.parents()[i] >= 0 ? i : -1;
+  ASSERT_GE(child, 0);
+  const int parent = env.parents()[child];
+  std::vector<float> actions(3 * n, 0.0f);
+  for (int i = 0; i < n; ++i) actions[3 * i] = i == child ? -1.0f : 1.0f;
+  env.step(actions);
+  const float own = env.observations()[child * size + offset + obs::kStrainOwn];
+  ASSERT_EQ(env.parents()[child], parent) << "the latch held through the first step";
+  EXPECT_GT(own, 0.5f) << "full motor force against the rest pulls it near F_break";
+  EXPECT_LE(own, 1.0f);
+  EXPECT_GE(env.observations()[parent * size + offset + obs::kStrainChildren], own);
+  settings.faults.latch_break_force = 0;  // latches that never break carry no strain reading
+  Env unbreakable(task, settings);
+  unbreakable.reset(2);
+  unbreakable.step(actions);
+  for (int i = 0; i < n; ++i) {
+    EXPECT_EQ(unbreakable.observations()[i * size + offset + obs::kStrainOwn], 0.0f);
+    EXPECT_EQ(unbreakable.observations()[i * size + offset + obs::kStrainChildren], 0.0f);
+  }
+}
+
 TEST(Observation, TargetParentExactlyAtSensingRadiusIsSeen) {
   HandState h;
   h.positions[4] = {3, 0};
@@ -265,6 +336,7 @@ TEST(Observation, EnvMatchesWriteObservationsOnItsOwnState) {
 TEST(Observation, BoundsHoldOnTheHandStateAndAlongNoisyEpisodes) {
   ObservationSettings s;
   s.sensing_radius = 2.9;  // not a float: float(d) is the bound
+  s.latch_strain = true;
   const ObservationBounds b = observation_bounds(s);
   ASSERT_EQ(b.low.size(), static_cast<std::size_t>(observation_size(s)));
   int unbounded = 0;
@@ -273,6 +345,8 @@ TEST(Observation, BoundsHoldOnTheHandStateAndAlongNoisyEpisodes) {
   EXPECT_EQ(b.high[obs::kTargetParent], static_cast<float>(s.sensing_radius));
   EXPECT_EQ(b.low[obs::kOwnSize + obs::kSlotPosition + 1], -static_cast<float>(s.sensing_radius));
   EXPECT_EQ(b.high[obs::kOwnSize + obs::kNeighbourSize + obs::kSlotPresent], 1.0f);
+  EXPECT_EQ(b.low[strain_offset(s) + obs::kStrainChildren], 0.0f);
+  EXPECT_EQ(b.high[strain_offset(s) + obs::kStrainOwn], 1.0f);
 
   const auto within = [&](std::span<const float> rows, const std::string& where) {
     const std::size_t size = b.low.size();

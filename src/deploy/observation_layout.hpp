@@ -7,7 +7,9 @@
 //     vector to parent (2), vector to target parent (2), target parent within d (1),
 //     parent is target parent (1), at target (1);
 //   then K neighbour slots of 8, nearest first: relative position (2), relative
-//     velocity (2), is my parent, is my child, is my target parent, present.
+//     velocity (2), is my parent, is my child, is my target parent, present;
+//   then, with observation.latch_strain only, 2 entries: the strain of my latch and the
+//     largest strain among the latches that hold onto me.
 // The vector to the target parent is zero unless it is within the sensing radius d.
 
 namespace ffr::obs {
@@ -31,5 +33,10 @@ inline constexpr int kSlotIsChild = 5;
 inline constexpr int kSlotIsTargetParent = 6;
 inline constexpr int kSlotPresent = 7;
 inline constexpr int kNeighbourSize = 8;
+
+/// The optional strain entries, at own + K x slot.
+inline constexpr int kStrainOwn = 0;
+inline constexpr int kStrainChildren = 1;
+inline constexpr int kStrainSize = 2;
 
 }  // namespace ffr::obs

@@ -90,6 +90,7 @@ void Env::reset(std::uint64_t seed) {
   global_reward_ = 0;
   causes_ = step_causes_ = 0;
   events_.clear();
+  std::fill(latch_strain_.begin(), latch_strain_.end(), 0.0);
   initial_links_ = world_->links();
   termination_.reset(size());
   completion_.reset(size());
@@ -242,7 +243,7 @@ void Env::sense() {
     if (noise > 0) sensed_[i] += Vec2(standard_normal(rng_), standard_normal(rng_)) * noise;
   }
   neighbour_masks(positions_, settings_.observation.sensing_radius, neighbours_);
-  const SensedState state{sensed_, velocities_, parents(), task_->goal, task_->target_parent, coordination_};
+  const SensedState state{sensed_, velocities_, parents(), task_->goal, task_->target_parent, coordination_, latch_strain_};
   write_observations(state, settings_.observation, settings_.episode.tau, out_.observations);
 }
 

@@ -15,6 +15,20 @@ void put(std::span<float> row, int at, const Vec2& v) {
 
 float flag(bool b) { return b ? 1.0f : 0.0f; }
 
+// A latch read above its break force has given way in the same step, so a sensor saturates
+// at 1 and a free module reads 0.
+void write_strains(const SensedState& state, int offset, int size, std::span<float> out) {
+  const int n = static_cast<int>(state.positions.size());
+  for (int i = 0; i < n; ++i) {
+    const int parent = state.parents[i];
+    if (parent < 0) continue;
+    const float strain = static_cast<float>(std::clamp(state.latch_strain[i], 0.0, 1.0));
+    out[static_cast<std::size_t>(i) * size + offset + obs::kStrainOwn] = strain;
+    float& held = out[static_cast<std::size_t>(parent) * size + offset + obs::kStrainChildren];
+    held = std::max(held, strain);
+  }
+}
+
 }  // namespace
 
 ObservationBounds observation_bounds(const ObservationSettings& s) {
@@ -41,6 +55,7 @@ ObservationBounds observation_bounds(const ObservationSettings& s) {
       bound(at + flag_at, 1, 0.0f, 1.0f);
     }
   }
+  if (s.latch_strain) bound(strain_offset(s), obs::kStrainSize, 0.0f, 1.0f);
   return b;
 }
 
@@ -102,6 +117,7 @@ void write_observations(const SensedState& state, const ObservationSettings& set
       row[base + obs::kSlotPresent] = 1.0f;
     }
   }
+  if (settings.latch_strain && !state.latch_strain.empty()) write_strains(state, strain_offset(settings), size, out);
 }
 
 }  // namespace ffr

@@ -11,8 +11,11 @@ namespace ffr {
 
 // The layout of an observation is in deploy/observation_layout.hpp (namespace obs).
 
+/// Where the optional strain entries start.
+inline int strain_offset(const ObservationSettings& s) { return obs::kOwnSize + obs::kNeighbourSize * s.neighbours; }
+
 inline int observation_size(const ObservationSettings& s) {
-  return obs::kOwnSize + obs::kNeighbourSize * s.neighbours;
+  return strain_offset(s) + (s.latch_strain ? obs::kStrainSize : 0);
 }
 
 /// What the observation function reads: sensed positions (possibly noisy), velocities,
@@ -24,13 +27,17 @@ struct SensedState {
   std::span<const Vec2> goals;
   std::span<const int> target_parents;
   std::span<const float> coordination;
+  /// F / F_break of each module's latch in the last step, read only with
+  /// observation.latch_strain; empty reads as 0 everywhere.
+  std::span<const double> latch_strain = {};
 };
 
 /// The interval of each observation entry where write_observations guarantees one, and
 /// ±infinity elsewhere. Bounded: the flags, in [0, 1]; the coordination input, in
 /// [−π/2, π/2] (APPO's α lies in [−1, 1], CoPO's ψ in [−π/2, π/2]); the vector to the target
 /// parent and the neighbours' relative positions, in [−d, d] (they are written only within the
-/// sensing radius d). Unbounded: the goal vector, the velocities and the parent vector.
+/// sensing radius d); the strains, in [0, 1]. Unbounded: the goal vector, the velocities and
+/// the parent vector.
 struct ObservationBounds {
   std::vector<float> low;
   std::vector<float> high;

@@ -41,6 +41,7 @@ struct EnvSettingsFields {
     visit("task", "center_target", s.task.center_target);
     visit("observation", "sensing_radius", s.observation.sensing_radius);
     visit("observation", "neighbours", s.observation.neighbours);
+    visit("observation", "latch_strain", s.observation.latch_strain);
     visit("reward", "c_p", s.reward.c_p);
     visit("reward", "c_q", s.reward.c_q);
     visit("reward", "c_t", s.reward.c_t);

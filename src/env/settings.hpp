@@ -58,6 +58,11 @@ struct TaskSettings {
 struct ObservationSettings {
   double sensing_radius = 3.0;
   int neighbours = 8;
+  /// ffr's extension, not in SPEC §3: two entries after the neighbour slots, the strain
+  /// F / F_break of the module's own latch and the largest strain among the latches that
+  /// hold onto it, each in [0, 1], read by a load sensor in the connector. They let a
+  /// module see a break coming, which the conflict cost charges only after it happened.
+  bool latch_strain = false;
 };
 
 /// Reward coefficients of equation (1).

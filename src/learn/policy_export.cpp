@@ -20,6 +20,10 @@ std::vector<float> values_of(const torch::Tensor& t) {
 deploy::PolicyData export_policy(PolicyController& policy, std::uint64_t seed) {
   const LearnSettings& l = policy.settings().learn;
   const ObservationSettings& o = policy.settings().env.observation;
+  if (o.latch_strain) {
+    throw Error("this policy observes its latches' strain (observation.latch_strain), which the exported format "
+                "(deploy/policy_file.hpp) has no place for yet");
+  }
   deploy::PolicyData data;
   data.observation_size = static_cast<std::uint32_t>(observation_size(o));
   data.own_size = obs::kOwnSize;
