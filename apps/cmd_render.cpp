@@ -13,7 +13,7 @@ namespace {
 /// The flags of `ffr render`, and the work it does with them.
 struct RenderCommand {
   std::string shape, episode, out, gif;
-  int modules = 12;
+  int modules = 0;  ///< 0: a built-in's default count, or a file's own
   std::vector<int> steps;
   RenderOptions ro;
   bool no_labels = false;
@@ -52,7 +52,8 @@ void add_render(CLI::App& app, Run& run) {
   auto* episode_opt = render->add_option("--episode", c->episode, "Episode record (JSON) written by rollout/eval")
                           ->check(CLI::ExistingFile);
   shape_opt->excludes(episode_opt);
-  render->add_option("--modules", c->modules, "Modules (built-in shapes)")->check(CLI::Range(1, 64));
+  render->add_option("--modules", c->modules, "Modules (built-ins: 12 unless given; checked against a file's count)")
+      ->check(CLI::Range(1, 64));
   render->add_option("--steps", c->steps, "Steps for the film strip (default: six evenly spaced)")->delimiter(',');
   render->add_option("--out", c->out, "Picture to write (.png or .svg)");
   render->add_option("--gif", c->gif, "Also write the episode as an animated GIF");

@@ -1,3 +1,4 @@
+#include <cstdint>
 #include <cstdio>
 
 #include "commands.hpp"
@@ -43,26 +44,40 @@ void add_shapes(CLI::App& app, Run& run) {
   auto* show = shapes->add_subcommand("show", "Print a shape's modules and links");
   struct ShowFlags {
     std::string shape;
-    int modules = 12;
+    int modules = 0;
   };
   const auto sf = std::make_shared<ShowFlags>();
   show->add_option("shape", sf->shape, "Built-in name or shape file")->required();
-  show->add_option("--modules", sf->modules, "Modules (built-ins)")->check(CLI::Range(1, 64));
+  show->add_option("--modules", sf->modules, "Modules (built-ins: 12 unless given; checked against a file's count)")
+      ->check(CLI::Range(1, 64));
   show->callback([&run, sf] { run = [sf] { print_summary(resolve_shape(sf->shape, sf->modules)); }; });
 
-  auto* generate = shapes->add_subcommand("generate", "Write a built-in shape to a shape file");
+  auto* generate = shapes->add_subcommand("generate", "Write a built-in or a random shape to a shape file");
   struct GenerateFlags {
     std::string shape, out;
     int modules = 12;
+    std::uint64_t seed = 0;
+    int holes = 0;
   };
   const auto gf = std::make_shared<GenerateFlags>();
-  generate->add_option("shape", gf->shape, "Built-in name")->required();
+  generate->add_option("shape", gf->shape, "Built-in name, or random")->required();
   generate->add_option("--modules", gf->modules, "Modules")->check(CLI::Range(1, 64));
+  auto* seed = generate->add_option("--seed", gf->seed, "Seed of a random shape (the same seed, the same shape)");
+  auto* holes = generate->add_option("--holes", gf->holes, "Enclosed empty cells of a random shape")
+                    ->check(CLI::Range(0, kMaxRandomShapeHoles));
   generate->add_option("--out", gf->out, "Output shape file (.json)")->required();
-  generate->callback([&run, gf] {
-    run = [gf] {
-      save_configuration(make_builtin_shape(gf->shape, gf->modules), gf->out);
-      std::printf("wrote %s (%s, %d modules)\n", gf->out.c_str(), gf->shape.c_str(), gf->modules);
+  generate->callback([&run, gf, seed, holes] {
+    const bool random = gf->shape == "random";
+    for (const CLI::Option* only_random : {seed, holes}) {
+      if (!random && only_random->count() > 0) {
+        throw CLI::ValidationError(only_random->get_name(), "applies to a random shape only, not '" + gf->shape + "'");
+      }
+    }
+    run = [gf, random] {
+      const Configuration shape = random ? make_random_shape(gf->modules, gf->seed, gf->holes)
+                                         : make_builtin_shape(gf->shape, gf->modules);
+      save_configuration(shape, gf->out);
+      std::printf("wrote %s (%s, %d modules)\n", gf->out.c_str(), shape.name.c_str(), gf->modules);
     };
   });
 

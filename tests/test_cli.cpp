@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "core/file_io.hpp"
 #include "shell.hpp"
 
 namespace {
@@ -97,6 +98,26 @@ TEST_F(Cli, ModuleCountMismatchBetweenStartAndTarget) {
   const Outcome o = ffr("task show --task " + a + ":" + b);
   expect_error(o, "has 12 modules but");
   EXPECT_THAT(o.output, HasSubstr("has 20"));
+}
+
+TEST_F(Cli, ShapesGenerateRandomIsFixedByItsSeedAndValid) {
+  const std::string a = dir_ / "a.json", b = dir_ / "b.json", c = dir_ / "c.json";
+  const Outcome first = ffr("shapes generate random --modules 20 --seed 5 --holes 1 --out " + a);
+  ASSERT_EQ(first.status, 0) << first.output;
+  EXPECT_THAT(first.output, HasSubstr("random-n20-s5-h1, 20 modules"));
+  ASSERT_EQ(ffr("shapes generate random --modules 20 --seed 5 --holes 1 --out " + b).status, 0);
+  ASSERT_EQ(ffr("shapes generate random --modules 20 --seed 6 --holes 1 --out " + c).status, 0);
+  EXPECT_EQ(ffr::read_file(a), ffr::read_file(b));
+  EXPECT_NE(ffr::read_file(a), ffr::read_file(c));
+  const Outcome valid = ffr("shapes validate " + a);
+  EXPECT_THAT(valid.output, HasSubstr("valid (20 modules, 20 links)"));
+  const Outcome shown = ffr("shapes show " + a);
+  EXPECT_THAT(shown.output, HasSubstr("links     20 (loops: 1, free connectors: 0)")) << "a file's count is its own";
+  expect_error(ffr("shapes show " + a + " --modules 12"), "has 20 modules but 12 were asked for");
+  const Outcome task = ffr("task show --task rectangle:" + a + " --modules 20");
+  EXPECT_EQ(task.status, 0) << task.output;
+  expect_usage_error(ffr("shapes generate rectangle --seed 5 --out " + c), "--seed: applies to a random shape only");
+  expect_error(ffr("shapes generate random --modules 8 --holes 2 --out " + c), "8 modules cannot hold 2 holes");
 }
 
 TEST_F(Cli, TaskShowJsonHoldsTheTablesAssignment) {

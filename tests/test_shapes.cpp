@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <numbers>
 #include <string>
 
 #include "core/error.hpp"
@@ -249,6 +250,87 @@ TEST(BuiltinShapes, BadRadiusIsAnError) {
       EXPECT_THAT(e.what(), HasSubstr("radius"));
     }
   }
+}
+
+/// Points of the lattice (spacing 1 for r = 0.5) that no module occupies but that all six
+/// lattice neighbours do: the enclosed one-cell holes.
+int enclosed_holes(const Configuration& config) {
+  const auto occupied = [&](const Vec2& p) {
+    return std::any_of(config.positions.begin(), config.positions.end(),
+                       [&](const Vec2& q) { return (q - p).norm() < 1e-6; });
+  };
+  const auto direction = [](int k) {
+    const double angle = k * std::numbers::pi / 3 + std::numbers::pi / 6;  // the column lattice's neighbours
+    return Vec2(std::cos(angle), std::sin(angle));
+  };
+  std::vector<Vec2> holes;
+  for (const Vec2& p : config.positions) {
+    for (int k = 0; k < 6; ++k) {
+      const Vec2 cell = p + direction(k);
+      if (occupied(cell)) continue;
+      if (std::any_of(holes.begin(), holes.end(), [&](const Vec2& q) { return (q - cell).norm() < 1e-6; })) continue;
+      bool enclosed = true;
+      for (int m = 0; m < 6 && enclosed; ++m) enclosed = occupied(cell + direction(m));
+      if (enclosed) holes.push_back(cell);
+    }
+  }
+  return static_cast<int>(holes.size());
+}
+
+TEST(RandomShapes, EverySizeAndManySeedsGiveValidConnectedShapes) {
+  for (int n = kMinShapeModules; n <= kMaxShapeModules; ++n) {
+    for (std::uint64_t seed = 0; seed < 8; ++seed) {
+      const Configuration config = make_random_shape(n, seed);
+      ASSERT_EQ(config.size(), n);
+      const auto issue = validate(config);
+      ASSERT_FALSE(issue.has_value()) << config.name << ": " << issue->message;
+      EXPECT_NEAR(min_centre_distance(config), 1.0, 1e-9) << config.name << ": neighbours 2r apart";
+      EXPECT_EQ(LinkGraph::from_parents(config.parents).edge_count(), n - 1) << config.name << ": a spanning tree";
+      EXPECT_LT(config.centroid().norm(), 1e-9) << config.name;
+    }
+  }
+}
+
+TEST(RandomShapes, TheSeedFixesTheShapeAndDifferentSeedsDiffer) {
+  const Configuration a = make_random_shape(20, 7);
+  const Configuration b = make_random_shape(20, 7);
+  EXPECT_EQ(a.name, "random-n20-s7");
+  EXPECT_EQ(a.parents, b.parents);
+  EXPECT_EQ(a.positions, b.positions);
+  int distinct = 0;
+  for (std::uint64_t seed = 0; seed < 10; ++seed) distinct += make_random_shape(20, seed).positions != a.positions;
+  EXPECT_EQ(distinct, 9) << "only seed 7 itself gives seed 7's shape";
+}
+
+TEST(RandomShapes, HolesStayEnclosedAndOneLoopIsClosed) {
+  for (int holes = 1; holes <= kMaxRandomShapeHoles; ++holes) {
+    for (std::uint64_t seed = 0; seed < 6; ++seed) {
+      const int n = 12 * holes + 8;
+      const Configuration config = make_random_shape(n, seed, holes);
+      const auto issue = validate(config);
+      ASSERT_FALSE(issue.has_value()) << config.name << ": " << issue->message;
+      EXPECT_GE(enclosed_holes(config), holes) << config.name;
+      EXPECT_EQ(LinkGraph::from_parents(config.parents).edge_count(), n) << config.name << ": the tree and one loop";
+      EXPECT_GE(parent_cycle_length(config), 3) << config.name;
+    }
+  }
+  EXPECT_EQ(make_random_shape(7, 0, 1).name, "random-n7-s0-h1") << "one ring of six and one more module";
+}
+
+TEST(RandomShapes, ImpossibleRequestsAreErrorsThatSayWhy) {
+  const auto message = [](int n, int holes) {
+    try {
+      make_random_shape(n, 1, holes);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_THAT(message(5, 0), HasSubstr("needs between 6 and 64 modules, got 5"));
+  EXPECT_THAT(message(65, 0), HasSubstr("got 65"));
+  EXPECT_THAT(message(20, 5), HasSubstr("between 0 and 4 holes, got 5"));
+  EXPECT_THAT(message(20, -1), HasSubstr("got -1"));
+  EXPECT_THAT(message(8, 2), HasSubstr("8 modules cannot hold 2 holes"));
 }
 
 using ResolveShape = test::ScratchFolder;

@@ -7,10 +7,13 @@
 #include <deque>
 #include <filesystem>
 #include <numbers>
+#include <set>
 #include <stdexcept>
 #include <tuple>
+#include <utility>
 
 #include "core/error.hpp"
+#include "env/rng.hpp"
 #include "env/shape_io.hpp"
 
 namespace ffr {
@@ -117,6 +120,73 @@ std::vector<Vec2> phi_cells(int n) {
   return cells;
 }
 
+// Random accretion (Eden growth) on the axial lattice. Cells are kept in ordered sets, so a
+// seed gives the same shape with every standard library.
+using AxialCell = std::pair<int, int>;
+constexpr std::array<AxialCell, 6> kAxialSteps{{{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, -1}, {-1, 1}}};
+
+AxialCell neighbour(const AxialCell& c, int direction) {
+  return {c.first + kAxialSteps[direction].first, c.second + kAxialSteps[direction].second};
+}
+
+int pick(Rng& rng, std::size_t count) {
+  return std::min(static_cast<int>(uniform(rng, 0.0, static_cast<double>(count))), static_cast<int>(count) - 1);
+}
+
+/// Hole centres two or three cells apart, each from an earlier one, never adjacent to another.
+std::vector<AxialCell> hole_centres(int holes, Rng& rng) {
+  std::vector<AxialCell> centres;
+  if (holes > 0) centres.push_back({0, 0});
+  while (static_cast<int>(centres.size()) < holes) {
+    AxialCell c = centres[pick(rng, centres.size())];
+    const int distance = 2 + pick(rng, 2);  // 2: the two rings share cells; 3: they touch
+    const int direction = pick(rng, kAxialSteps.size());
+    for (int k = 0; k < distance; ++k) c = neighbour(c, direction);
+    const bool apart = std::all_of(centres.begin(), centres.end(), [&](const AxialCell& h) {
+      return hex_distance(c.first - h.first, c.second - h.second) >= 2;
+    });
+    if (apart) centres.push_back(c);
+  }
+  return centres;
+}
+
+/// Each hole starts as the full ring of its six neighbours, so it stays enclosed; the
+/// growth then adds a uniformly drawn empty neighbour of the shape until it has n cells.
+std::vector<Vec2> random_cells(int n, int holes, Rng& rng) {
+  const std::vector<AxialCell> centres = hole_centres(holes, rng);
+  const std::set<AxialCell> reserved(centres.begin(), centres.end());
+  std::set<AxialCell> shape;
+  if (holes == 0) shape.insert({0, 0});
+  for (const AxialCell& c : centres) {
+    for (int d = 0; d < static_cast<int>(kAxialSteps.size()); ++d) {
+      if (!reserved.contains(neighbour(c, d))) shape.insert(neighbour(c, d));
+    }
+  }
+  if (static_cast<int>(shape.size()) > n) {
+    throw Error("a random shape of " + std::to_string(n) + " modules cannot hold " + std::to_string(holes) +
+                " holes: their rings alone take " + std::to_string(shape.size()) + " modules");
+  }
+  std::set<AxialCell> frontier;
+  const auto grow_around = [&](const AxialCell& c) {
+    for (int d = 0; d < static_cast<int>(kAxialSteps.size()); ++d) {
+      const AxialCell next = neighbour(c, d);
+      if (!shape.contains(next) && !reserved.contains(next)) frontier.insert(next);
+    }
+  };
+  for (const AxialCell& c : shape) grow_around(c);
+  while (static_cast<int>(shape.size()) < n) {
+    auto chosen = frontier.begin();
+    std::advance(chosen, pick(rng, frontier.size()));
+    const AxialCell cell = *chosen;
+    frontier.erase(chosen);
+    shape.insert(cell);
+    grow_around(cell);
+  }
+  std::vector<Vec2> cells;
+  for (const auto& [a, b] : shape) cells.push_back(axial_cell(a, b));
+  return cells;
+}
+
 /// Module order: by y, then x, compared after rounding so that lattice round-off cannot
 /// reorder cells of one row.
 void sort_by_rows(std::vector<Vec2>& positions) {
@@ -220,6 +290,33 @@ CellLayout layout_of(std::string_view name) {
   throw Error("unknown shape '" + std::string(name) + "' (built-ins: " + builtin_list() + ")");
 }
 
+void check_shape_request(std::string_view name, int modules, double radius) {
+  if (modules < kMinShapeModules || modules > kMaxShapeModules) {
+    throw Error("shape '" + std::string(name) + "' needs between " + std::to_string(kMinShapeModules) + " and " +
+                std::to_string(kMaxShapeModules) + " modules, got " + std::to_string(modules));
+  }
+  if (!std::isfinite(radius) || radius <= 0.0) {
+    throw Error("shape '" + std::string(name) + "': module radius must be positive, got " + std::to_string(radius));
+  }
+}
+
+/// Lattice cells (in neighbour spacings) to a configuration: scaled by 2r, ordered by rows,
+/// centred, linked by the contact tree from the module nearest the centroid, and with the
+/// longest loop closed when `close_loop`.
+Configuration shape_from_cells(std::string name, const std::vector<Vec2>& cells, double radius, bool close_loop) {
+  Configuration config;
+  config.name = std::move(name);
+  config.radius = radius;
+  for (const Vec2& cell : cells) config.positions.push_back(2.0 * radius * cell);
+  sort_by_rows(config.positions);
+  config.translate(-config.centroid());
+
+  const SpanningTree tree = contact_tree(config);
+  config.parents = tree.parent;
+  if (close_loop) close_longest_loop(config, tree);
+  return config;
+}
+
 }  // namespace
 
 std::span<const std::string_view> builtin_shape_names() { return kBuiltinNames; }
@@ -230,28 +327,24 @@ bool is_builtin_shape(std::string_view name) {
 
 Configuration make_builtin_shape(std::string_view name, int modules, double radius) {
   const CellLayout layout = layout_of(name);
-  if (modules < kMinShapeModules || modules > kMaxShapeModules) {
-    throw Error("shape '" + std::string(name) + "' needs between " + std::to_string(kMinShapeModules) + " and " +
-                std::to_string(kMaxShapeModules) + " modules, got " + std::to_string(modules));
-  }
-  if (!std::isfinite(radius) || radius <= 0.0) {
-    throw Error("shape '" + std::string(name) + "': module radius must be positive, got " + std::to_string(radius));
-  }
-  Configuration config;
-  config.name = std::string(name);
-  config.radius = radius;
-  for (const Vec2& cell : layout(modules)) config.positions.push_back(2.0 * radius * cell);
-  sort_by_rows(config.positions);
-  config.translate(-config.centroid());
+  check_shape_request(name, modules, radius);
+  return shape_from_cells(std::string(name), layout(modules), radius, name == "phi");
+}
 
-  const SpanningTree tree = contact_tree(config);
-  config.parents = tree.parent;
-  if (name == "phi") close_longest_loop(config, tree);
-  return config;
+Configuration make_random_shape(int modules, std::uint64_t seed, int holes, double radius) {
+  check_shape_request("random", modules, radius);
+  if (holes < 0 || holes > kMaxRandomShapeHoles) {
+    throw Error("a random shape has between 0 and " + std::to_string(kMaxRandomShapeHoles) + " holes, got " +
+                std::to_string(holes));
+  }
+  Rng rng(mix_seed(seed));
+  std::string name = "random-n" + std::to_string(modules) + "-s" + std::to_string(seed);
+  if (holes > 0) name += "-h" + std::to_string(holes);
+  return shape_from_cells(std::move(name), random_cells(modules, holes, rng), radius, holes > 0);
 }
 
 Configuration resolve_shape(const std::string& name_or_file, int modules) {
-  if (is_builtin_shape(name_or_file)) return make_builtin_shape(name_or_file, modules);
+  if (is_builtin_shape(name_or_file)) return make_builtin_shape(name_or_file, modules > 0 ? modules : kDefaultShapeModules);
   if (!std::filesystem::exists(name_or_file)) {
     throw Error("unknown shape '" + name_or_file + "' (built-ins: " + builtin_list() + "; or a shape file)");
   }
