@@ -1,7 +1,10 @@
 // The files shipped in data/ are what the code would make, and load cleanly.
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 
 #include "env/settings.hpp"
@@ -24,6 +27,42 @@ TEST(Data, CanonicalShapesEqualTheGenerator) {
       for (int i = 0; i < n; ++i) EXPECT_EQ(shipped.positions[i], made.positions[i]) << file << " module " << i;
     }
   }
+}
+
+// The generalist's held-out benchmark (docs/shapes.md): 50 pairs, N from 8 to 32, each
+// shape the generator's output for the seed its manifest names, every seed in the range
+// reserved for held-out shapes, no seed used twice.
+TEST(Data, HoldoutPairsAreTheGeneratorsShapesFromReservedSeeds) {
+  const std::string folder = std::string(FFR_SOURCE_DIR) + "/data/tasks/holdout/";
+  const nlohmann::json manifest = nlohmann::json::parse(std::ifstream(folder + "holdout.json"));
+  const nlohmann::json& pairs = manifest.at("pairs");
+  ASSERT_EQ(pairs.size(), 50u);
+  std::set<std::uint64_t> seeds;
+  std::set<int> sizes;
+  int with_holes = 0;
+  for (const nlohmann::json& pair : pairs) {
+    const int n = pair.at("modules").get<int>();
+    sizes.insert(n);
+    for (const char* role : {"start", "target"}) {
+      const nlohmann::json& shape = pair.at(role);
+      const auto seed = shape.at("seed").get<std::uint64_t>();
+      const int holes = shape.at("holes").get<int>();
+      EXPECT_GE(seed, kHoldoutShapeSeeds) << pair.at("name") << " " << role;
+      EXPECT_TRUE(seeds.insert(seed).second) << "seed " << seed << " used twice";
+      with_holes += holes > 0;
+      const std::string file = folder + shape.at("file").get<std::string>();
+      const Configuration shipped = load_configuration(file);
+      const Configuration made = make_random_shape(n, seed, holes);
+      ASSERT_EQ(shipped.size(), n) << file;
+      EXPECT_EQ(shipped.name, made.name) << file;
+      EXPECT_EQ(shipped.parents, made.parents) << file;
+      EXPECT_EQ(shipped.positions, made.positions) << file;
+    }
+  }
+  EXPECT_EQ(*sizes.begin(), 8);
+  EXPECT_EQ(*sizes.rbegin(), 32);
+  EXPECT_EQ(sizes.size(), 25u);
+  EXPECT_EQ(with_holes, 16) << "every third target, from the third";
 }
 
 TEST(Data, DefaultConfigHoldsEveryDefault) {

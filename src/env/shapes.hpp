@@ -34,6 +34,10 @@ Configuration make_builtin_shape(std::string_view name, int modules, double radi
 /// [0, kMaxRandomShapeHoles], or holes whose rings need more than N modules.
 Configuration make_random_shape(int modules, std::uint64_t seed, int holes = 0, double radius = 0.5);
 
+/// Seeds from here up are reserved for held-out shapes (data/tasks/holdout): a training draw
+/// of random shapes must stay below.
+inline constexpr std::uint64_t kHoldoutShapeSeeds = std::uint64_t{1} << 63;
+
 /// A built-in name, or the path of a shape file (loaded and validated). `modules` is used
 /// for built-ins (0: kDefaultShapeModules) and checked against a file's module count when
 /// positive.
