@@ -13,7 +13,8 @@ void SettingsOptions::add_to(CLI::App& command) {
       ->check(CLI::ExistingFile);
   command.add_option("--set", overrides, "Override a setting: section.key=value (repeatable)");
   command.add_option("--task", task,
-                     "Task: r2t, r2a, r2phi, or START:TARGET with built-in shape names or shape files");
+                     "Task: r2t, r2a, r2phi, random (each episode draws its own pair of random shapes), or "
+                     "START:TARGET with built-in shape names, shape files or random (drawn per episode)");
   command.add_option("--modules", modules, "Number of modules (built-in shapes)")->check(CLI::Range(1, 64));
   command.add_option("--termination", termination, "Termination: " + name_choices<TerminationMode>())
       ->check(names_of<TerminationMode>());
@@ -51,9 +52,12 @@ void SettingsOptions::apply(EnvSettings& env) const {
     if (colon == std::string::npos) {
       env.task.name = task;
     } else {
-      env.task.name = "custom";
-      env.task.start = task.substr(0, colon);
-      env.task.target = task.substr(colon + 1);
+      // A "random" side makes the task the random family, with the other side fixed.
+      const std::string start = task.substr(0, colon), target = task.substr(colon + 1);
+      const bool family = start == "random" || target == "random";
+      env.task.name = family ? "random" : "custom";
+      env.task.start = start == "random" ? "" : start;
+      env.task.target = target == "random" ? "" : target;
     }
   }
   if (modules > 0) env.task.modules = modules;

@@ -66,11 +66,13 @@ TEST(Data, HoldoutPairsAreTheGeneratorsShapesFromReservedSeeds) {
 }
 
 TEST(Data, DefaultConfigHoldsEveryDefault) {
-  const EnvSettings loaded = load_env_settings(std::string(FFR_SOURCE_DIR) + "/data/configs/default.json", {});
+  const std::string file = std::string(FFR_SOURCE_DIR) + "/data/configs/default.json";
+  const EnvSettings loaded = load_env_settings(file, {});
   nlohmann::json a, b;
   to_json(a, loaded);
   to_json(b, EnvSettings{});
   EXPECT_EQ(a, b);
+  EXPECT_EQ(nlohmann::json::parse(std::ifstream(file)), b) << "the file names every setting, a new one too";
 }
 
 // A preset is a point of the dilemma study: it must name every consequence of conflicts,

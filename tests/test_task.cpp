@@ -2,12 +2,22 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <limits>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
 #include <numeric>
+#include <set>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "core/error.hpp"
+#include "env/env.hpp"
 #include "env/shape_io.hpp"
 #include "env/shapes.hpp"
 #include "env/task.hpp"
@@ -247,6 +257,124 @@ TEST_F(CustomTaskFiles, ShapeFilesAreLoadedAndChecked) {
 
   settings.modules = 12;
   expect_error([&] { make_task(settings, 0.3); }, {"'" + file("bent.json") + "'", "radius"});
+}
+
+TaskSettings random_family(int modules) {
+  TaskSettings settings;
+  settings.name = "random";
+  settings.modules = modules;
+  return settings;
+}
+
+/// The seeds of the two random shapes named in a drawn task's name,
+/// "random-n<N>-s<seed>[-h<H>]:random-n<N>-s<seed>[-h<H>]".
+std::vector<std::uint64_t> drawn_seeds(const std::string& name) {
+  std::vector<std::uint64_t> seeds;
+  for (std::size_t at = name.find("-s"); at != std::string::npos; at = name.find("-s", at + 2)) {
+    seeds.push_back(std::stoull(name.substr(at + 2)));
+  }
+  return seeds;
+}
+
+TEST(TaskFamily, EachEpisodeSeedDrawsItsOwnValidPairAndTheSameSeedTheSamePair) {
+  const TaskSettings settings = random_family(20);
+  EXPECT_TRUE(is_task_family(settings));
+  EXPECT_FALSE(is_task_family(TaskSettings{}));
+  const Task first = draw_task(settings, 0.5, 41);
+  const Task again = draw_task(settings, 0.5, 41);
+  EXPECT_EQ(first.name, again.name);
+  EXPECT_EQ(first.start.positions, again.start.positions);
+  EXPECT_EQ(first.goal, again.goal);
+  std::set<std::string> names;
+  int with_holes = 0;
+  for (std::uint64_t seed = 0; seed < 200; ++seed) {
+    const Task task = draw_task(settings, 0.5, seed);
+    ASSERT_EQ(task.size(), 20);
+    expect_consistent(task);
+    names.insert(task.name);
+    with_holes += task.target_links.edge_count() == 20;
+  }
+  EXPECT_EQ(names.size(), 200u) << "no two episodes drew the same pair";
+  EXPECT_GT(with_holes, 60) << "task.holes = 1: about half the targets have a hole and its loop";
+  EXPECT_LT(with_holes, 140);
+  EXPECT_EQ(make_task(settings, 0.5).name, "random") << "the family's representative";
+}
+
+TEST(TaskFamily, ABuiltinFixesItsSideAndTaskHolesBoundsTheDraws) {
+  TaskSettings settings = random_family(14);
+  settings.start = "rectangle";
+  settings.holes = 0;
+  const Configuration rectangle = make_builtin_shape("rectangle", 14);
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    const Task task = draw_task(settings, 0.5, seed);
+    EXPECT_EQ(task.start.positions, rectangle.positions);
+    EXPECT_EQ(task.name.rfind("rectangle:random-n14-s", 0), 0u) << task.name;
+    EXPECT_EQ(task.target_links.edge_count(), 13) << "no holes, so a tree";
+  }
+}
+
+using TaskFamilyFiles = test::ScratchFolder;
+
+TEST_F(TaskFamilyFiles, AShapeFileFixesItsSideAndTheModuleCount) {
+  save_configuration(make_builtin_shape("arrow", 10), file("arrow.json"));
+  TaskSettings settings = random_family(30);
+  settings.target = file("arrow.json");
+  const Task task = draw_task(settings, 0.5, 3);
+  EXPECT_EQ(task.size(), 10);
+  EXPECT_EQ(task.name.rfind("random-n10-s", 0), 0u) << task.name;
+}
+
+// Training draws its shapes from seeds below kHoldoutShapeSeeds, the benchmark's from above:
+// no drawn pair is a held-out pair. Small shapes can still coincide one at a time (there are
+// only so many connected shapes of 8 cells); the pair is what is held out.
+TEST(TaskFamily, DrawsNeverUseAHeldOutSeedNorGiveAHeldOutPair) {
+  const std::string folder = std::string(FFR_SOURCE_DIR) + "/data/tasks/holdout/";
+  const nlohmann::json manifest = nlohmann::json::parse(std::ifstream(folder + "holdout.json"));
+  std::map<int, std::vector<std::pair<Configuration, Configuration>>> held_out;
+  for (const nlohmann::json& pair : manifest.at("pairs")) {
+    held_out[pair.at("modules").get<int>()].emplace_back(
+        load_configuration(folder + pair.at("start").at("file").get<std::string>()),
+        load_configuration(folder + pair.at("target").at("file").get<std::string>()));
+  }
+  int compared = 0;
+  for (const auto& [n, pairs] : held_out) {
+    for (std::uint64_t seed = 0; seed < 100; ++seed) {
+      const Task task = draw_task(random_family(n), 0.5, seed);
+      for (const std::uint64_t shape_seed : drawn_seeds(task.name)) ASSERT_LT(shape_seed, kHoldoutShapeSeeds);
+      for (const auto& [start, target] : pairs) {
+        const bool same_start = task.start.positions == start.positions;
+        Configuration placed = task.target;
+        placed.translate(-placed.centroid());
+        const bool same_target = placed.positions.size() == target.positions.size() &&
+                                 std::equal(placed.positions.begin(), placed.positions.end(), target.positions.begin(),
+                                            [](const Vec2& a, const Vec2& b) { return (a - b).norm() < 1e-9; });
+        EXPECT_FALSE(same_start && same_target) << task.name << " is a held-out pair";
+        ++compared;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 50 * 100);
+}
+
+TEST(TaskFamily, AnEnvDrawsAtEachResetAndItsRecordKeepsTheDraw) {
+  EnvSettings settings;
+  settings.task = random_family(16);
+  auto representative = std::make_shared<Task>(make_task(settings.task, settings.world.radius));
+  Env env(representative, settings);
+  EpisodeRecord record;
+  env.record_into(&record);
+  env.reset(7);
+  const Task drawn = draw_task(settings.task, settings.world.radius, 7);
+  EXPECT_EQ(env.task().name, drawn.name);
+  EXPECT_EQ(record.task, drawn.name);
+  EXPECT_EQ(record.goals, drawn.goal);
+  EXPECT_EQ(record.target_parents, drawn.target_parent);
+  for (int i = 0; i < env.size(); ++i) {
+    EXPECT_LE((env.positions()[i] - drawn.start.positions[i]).norm(), settings.task.jitter * std::sqrt(2.0) + 1e-12);
+  }
+  env.reset(8);
+  EXPECT_NE(env.task().name, drawn.name);
+  EXPECT_EQ(env.size(), 16);
 }
 
 }  // namespace

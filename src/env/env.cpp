@@ -78,6 +78,10 @@ void Env::record_into(EpisodeRecord* record) {
 
 void Env::reset(std::uint64_t seed) {
   rng_.seed(seed);
+  if (is_task_family(settings_.task)) {
+    // Every draw has the module count of the first, so the buffers sized for it still fit.
+    task_ = std::make_shared<const Task>(draw_task(settings_.task, settings_.world.radius, seed));
+  }
   Configuration start = task_->start;
   const double jitter = settings_.task.jitter;
   for (Vec2& p : start.positions) {

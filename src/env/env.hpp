@@ -24,7 +24,8 @@ struct EnvOutput {
 };
 
 /// One self-reconfiguration episode at a time (SPEC §1-7): actions in; observations,
-/// rewards, conflicts, metrics and termination out. Nothing is allocated per step.
+/// rewards, conflicts, metrics and termination out. Nothing is allocated per step (a task
+/// family draws its shapes per episode, at reset).
 class Env {
  public:
   static constexpr int kActionSize = 3;  ///< sigma1, sigma2, delta_link
@@ -53,6 +54,8 @@ class Env {
 
   int size() const { return task_->size(); }
   int observation_size() const { return observation_size_; }
+  /// The episode's task: `task` as constructed, or for a task family (task.name = random)
+  /// the one that reset drew from its seed.
   const Task& task() const { return *task_; }
   const EnvSettings& settings() const { return settings_; }
   int step_count() const { return step_; }

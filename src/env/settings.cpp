@@ -7,6 +7,7 @@
 #include "core/error.hpp"
 #include "core/file_io.hpp"
 #include "core/settings_json.hpp"
+#include "env/shapes.hpp"
 #include "env/termination.hpp"
 
 namespace ffr {
@@ -37,6 +38,7 @@ struct EnvSettingsFields {
     visit("task", "start", s.task.start);
     visit("task", "target", s.task.target);
     visit("task", "modules", s.task.modules);
+    visit("task", "holes", s.task.holes);
     visit("task", "jitter", s.task.jitter);
     visit("task", "center_target", s.task.center_target);
     visit("observation", "sensing_radius", s.observation.sensing_radius);
@@ -95,6 +97,8 @@ void validate(const EnvSettings& s) {
   require_setting(f.message_loss >= 0 && f.message_loss < 1, "faults.message_loss", "must be in [0, 1)", f.message_loss);
   require_setting(s.task.modules >= 1 && s.task.modules <= 64, "task.modules", "must be in [1, 64]", s.task.modules);
   require_setting(s.task.jitter >= 0 && s.task.jitter < 0.25, "task.jitter", "must be in [0, 0.25)", s.task.jitter);
+  require_setting(s.task.holes >= 0 && s.task.holes <= kMaxRandomShapeHoles, "task.holes", "must be in [0, 4]",
+                  s.task.holes);
   require_setting(s.observation.sensing_radius > 0, "observation.sensing_radius", "must be > 0", s.observation.sensing_radius);
   require_setting(s.observation.neighbours >= 0 && s.observation.neighbours <= 63, "observation.neighbours",
           "must be in [0, 63]", s.observation.neighbours);

@@ -46,10 +46,17 @@ struct FaultSettings {
 
 /// Which task to run (SPEC §2).
 struct TaskSettings {
-  std::string name = "r2t";  ///< a named task (r2t, r2a, r2phi) or "custom"
-  std::string start;         ///< custom: a built-in shape name or a shape file
+  /// A named task (r2t, r2a, r2phi), "custom", or the family "random", whose every episode
+  /// draws its own pair of shapes from the episode's seed (docs/shapes.md).
+  std::string name = "r2t";
+  /// custom: a built-in shape name or a shape file; random: the same, which fixes that side,
+  /// or "" for a random shape drawn per episode.
+  std::string start;
   std::string target;
   int modules = 12;
+  /// random: the most holes a drawn shape has; each draw takes 0 to this many, uniformly,
+  /// as many as N modules can ring (N >= 6 h + 1).
+  int holes = 1;
   double jitter = 0.02;       ///< start positions jittered uniformly by up to this much
   bool center_target = true;  ///< place the target centroid on the start centroid
 };

@@ -1,12 +1,14 @@
 #include "env/task.hpp"
 
 #include <filesystem>
+#include <optional>
 
 #include <array>
 #include <string>
 
-#include "env/assignment.hpp"
 #include "core/error.hpp"
+#include "env/assignment.hpp"
+#include "env/rng.hpp"
 #include "env/shapes.hpp"
 
 namespace ffr {
@@ -39,6 +41,17 @@ Configuration task_shape(const std::string& name_or_file, int modules, double ra
                 " but the world's module radius is " + std::to_string(radius));
   }
   return config;
+}
+
+/// One side of a random task: the built-in the settings name, or a random shape drawn from
+/// `draw` with a seed below the held-out range and 0 to max_holes holes.
+Configuration family_shape(const std::string& builtin, int modules, double radius, std::uint64_t draw, int max_holes) {
+  if (!builtin.empty()) return make_builtin_shape(builtin, modules, radius);
+  Rng rng(draw);
+  const std::uint64_t seed = rng() & (kHoldoutShapeSeeds - 1);
+  const int most = std::min(max_holes, (modules - 1) / 6);
+  const int holes = std::min(static_cast<int>(uniform(rng, 0.0, most + 1.0)), most);
+  return make_random_shape(modules, seed, holes, radius);
 }
 
 /// "rectangle:my_shape" for a custom task, from built-in names or file stems.
@@ -91,7 +104,31 @@ Task make_task_from_state(std::string name, Configuration start, Configuration t
   return task;
 }
 
+bool is_task_family(const TaskSettings& settings) { return settings.name == "random"; }
+
+Task draw_task(const TaskSettings& settings, double radius, std::uint64_t episode_seed) {
+  if (!is_task_family(settings)) return make_task(settings, radius);
+  // A shape file fixes its side and the module count; a built-in or a draw takes task.modules.
+  const auto from_file = [&](const std::string& side) -> std::optional<Configuration> {
+    if (side.empty() || is_builtin_shape(side)) return std::nullopt;
+    return task_shape(side, 0, radius);
+  };
+  std::optional<Configuration> start = from_file(settings.start);
+  std::optional<Configuration> target = from_file(settings.target);
+  const int n = start ? start->size() : target ? target->size() : settings.modules;
+  const std::uint64_t episode = mix_seed(episode_seed);
+  if (!start) start = family_shape(settings.start, n, radius, mix_seed(episode ^ 1), settings.holes);
+  if (!target) target = family_shape(settings.target, n, radius, mix_seed(episode ^ 2), settings.holes);
+  std::string name = start->name + ":" + target->name;
+  return make_task(std::move(name), std::move(*start), std::move(*target), settings.center_target);
+}
+
 Task make_task(const TaskSettings& settings, double radius) {
+  if (is_task_family(settings)) {
+    Task representative = draw_task(settings, radius, 0);
+    representative.name = settings.name;
+    return representative;
+  }
   if (settings.name == "custom") {
     if (settings.start.empty() || settings.target.empty()) {
       throw Error("task 'custom' needs task.start and task.target (a built-in shape or a shape file)");
@@ -112,7 +149,7 @@ Task make_task(const TaskSettings& settings, double radius) {
                      make_builtin_shape(named.target, settings.modules, radius), settings.center_target);
   }
   throw Error("unknown task '" + settings.name + "' (named tasks: " + named_task_list() +
-              "; or custom with task.start and task.target)");
+              "; custom with task.start and task.target; or the family random)");
 }
 
 }  // namespace ffr

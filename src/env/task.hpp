@@ -1,4 +1,5 @@
 #pragma once
+#include <cstdint>
 #include <span>
 #include <string>
 #include <string_view>
@@ -39,7 +40,16 @@ Task make_task(std::string name, Configuration start, Configuration target, bool
 /// only the target is checked), towards `target` placed as it is.
 Task make_task_from_state(std::string name, Configuration start, Configuration target);
 
-/// The task that TaskSettings describe (a named task, or custom start/target shapes).
+/// The task that TaskSettings describe: a named task, custom start/target shapes, or for
+/// the family "random" its draw for episode seed 0, named "random".
 Task make_task(const TaskSettings& settings, double radius);
+
+/// Whether the settings name a family whose episodes each draw their own task.
+bool is_task_family(const TaskSettings& settings);
+
+/// The task of the episode with seed `episode_seed`: for "random", a start and a target
+/// drawn from it (random shapes from seeds below kHoldoutShapeSeeds, unless task.start or
+/// task.target fixes a side), named "<start>:<target>"; otherwise make_task(settings).
+Task draw_task(const TaskSettings& settings, double radius, std::uint64_t episode_seed);
 
 }  // namespace ffr
