@@ -1,14 +1,18 @@
-"""What the report scripts (compare_report, study_report, study_runs, schelling_report)
-share: SEMs, the difference of two table rows in units of their combined SEM, and the
-test-episode means of one run's evaluation file."""
+"""What the report scripts (compare_report, study_report, study_runs, schelling_report,
+holdout_report, generalist_report) share: SEMs, the difference of two table rows in units of
+their combined SEM, the test-episode means of one run's evaluation file, and atomic CSV
+writing."""
+import csv
 import json
 import math
+import os
 import statistics
 
 
 def sem_of(values):
-    """The standard error of the mean of a sample (sample standard deviation over sqrt(n))."""
-    return statistics.stdev(values) / math.sqrt(len(values))
+    """The standard error of the mean of a sample (sample standard deviation over sqrt(n));
+    0 for a single value."""
+    return statistics.stdev(values) / math.sqrt(len(values)) if len(values) > 1 else 0.0
 
 
 def in_sems(difference, sem):
@@ -36,3 +40,13 @@ def episode_means(path):
         episodes = json.load(f)["result"]
     means = {key: statistics.fmean(e[key] for e in episodes) for key in ("congruence", "average_time", "conflict_rate")}
     return len(episodes), means
+
+
+def write_csv(rows, path):
+    """Writes a list of dicts (one key set) to `path` through a temporary file and a rename."""
+    os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
+    with open(path + ".tmp", "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+    os.replace(path + ".tmp", path)

@@ -1,0 +1,74 @@
+"""scripts/holdout_report.py and scripts/generalist_report.py: means over the held-out pairs
+and over seeds, the targets against greedy, and their refusals."""
+
+import csv
+import json
+import os
+import subprocess
+import sys
+
+SOURCE = os.environ.get("FFR_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+SCRIPTS = os.path.join(SOURCE, "scripts")
+MANIFEST = os.path.join(SOURCE, "data", "tasks", "holdout", "holdout.json")
+
+
+def summary(mc, at, cr, episodes=20):
+    return {"MC": {"mean": mc, "sem": 1.0}, "AT": {"mean": at, "sem": 0.1}, "CR": {"mean": cr, "sem": 2.0},
+            "episodes": episodes, "seeds": 1}
+
+
+def write_pairs(folder, values):
+    """One summary per held-out pair; `values(k)` gives pair k's (MC, AT, CR)."""
+    for k in range(50):
+        (folder / f"{k:02d}").mkdir(parents=True)
+        (folder / f"{k:02d}" / "summary.json").write_text(json.dumps(summary(*values(k))))
+
+
+def run(script, *args):
+    return subprocess.run([sys.executable, os.path.join(SCRIPTS, script), *args], capture_output=True, text=True,
+                          cwd=SOURCE)
+
+
+def test_holdout_means_over_pairs_and_seeds(tmp_path):
+    # Seed 1: MC 90 everywhere, seed 2: 100; CR 10 and 20. Pairs 0-17 have N 8-16.
+    write_pairs(tmp_path / "s1", lambda k: (90.0, 1.0, 10.0))
+    write_pairs(tmp_path / "s2", lambda k: (100.0, 2.0, 20.0))
+    out_csv = tmp_path / "out.csv"
+    out = run("holdout_report.py", str(tmp_path / "s1"), str(tmp_path / "s2"), "--manifest", MANIFEST,
+              "--out", str(out_csv))
+    assert out.returncode == 0, out.stderr
+    lines = out.stdout.splitlines()
+    # Over the pairs every pair is 95 / 1.5 / 15 (SEM 0); over the seeds the SEM is 5.
+    assert lines[2] == "| 50 | 8–32 | 95.0 ± 0.0 [5.0] | 1.50 | 15.0 ± 0.0 [5.0] | 0 |"
+    assert lines[3].startswith("| 18 | 8–16 |")
+    rows = list(csv.DictReader(open(out_csv)))
+    assert len(rows) == 50 and rows[0]["pair"] == "holdout-00" and rows[0]["modules"] == "8"
+    assert float(rows[0]["MC"]) == 95.0 and float(rows[0]["MC_sem"]) == 5.0 and rows[0]["seeds"] == "2"
+
+
+def test_holdout_one_folder_keeps_episode_sems_and_names_a_missing_pair(tmp_path):
+    write_pairs(tmp_path / "g", lambda k: (100.0 if k % 2 else 80.0, 1.0, 5.0))
+    out = run("holdout_report.py", str(tmp_path / "g"), "--manifest", MANIFEST, "--beside", str(tmp_path / "g"))
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.splitlines()[2] == ("| 50 | 8–32 | 90.0 ± 1.4 | 1.00 | 5.0 ± 0.0 | 25 | "
+                                          "90.0 / 1.00 / 5.0 |")
+    os.remove(tmp_path / "g" / "07" / "summary.json")
+    missing = run("holdout_report.py", str(tmp_path / "g"), "--manifest", MANIFEST)
+    assert missing.returncode != 0 and "07" in missing.stderr and "missing" in missing.stderr
+
+
+def test_generalist_targets_against_greedy_on_the_same_episodes(tmp_path):
+    for seed, (mc, cr) in {1: (96.0, 4.0), 2: (94.0, 8.0)}.items():
+        case = tmp_path / f"s{seed}" / "r2a-n12"
+        case.mkdir(parents=True)
+        (case / "summary.json").write_text(json.dumps(summary(mc, 1.2, cr)))
+        (case / "settings.json").write_text(json.dumps({"beside": {"controller": "greedy",
+                                                                   "summary": summary(100.0, 1.0, 5.0)}}))
+    out = run("generalist_report.py", str(tmp_path), "--out", str(tmp_path / "named.csv"))
+    assert out.returncode == 0, out.stderr
+    # MC 95 (floor 95: met), CR 6 against greedy's 5: not met; seed SEM 1 and 2.
+    assert out.stdout.splitlines()[2] == ("| 12 | r2a | 95.0 ± 1.0 [1.0] | 1.20 | 6.0 ± 2.0 [2.0] | "
+                                          "100.0 / 1.00 / 5.0 | met | **not met** |")
+    (tmp_path / "s1" / "r2a-n12" / "settings.json").write_text("{}")
+    alone = run("generalist_report.py", str(tmp_path))
+    assert alone.returncode != 0 and "no greedy beside it" in alone.stderr

@@ -1,0 +1,70 @@
+#!/usr/bin/env python3
+"""A policy's zero-shot results on named tasks beside greedy's, from `ffr eval --beside greedy`
+folders laid out as EVAL/s<seed>/<task>-n<N> (docs/results.md, the generalist):
+
+    for s in 1 2 3; do for n in 12 20; do for t in r2t r2a r2phi; do
+      build/apps/ffr eval --policy runs/generalist/n20/runs/appo-random-s$s --task $t --modules $n \\
+        --episodes 20 --seed 1000 --deterministic --beside greedy --out runs/generalist/eval/s$s/$t-n$n
+    done; done; done
+    scripts/generalist_report.py runs/generalist/eval --out docs/data/generalist/n20-named.csv
+
+Per task and N: the mean over the seeds of MC, AT and CR with the mean episode SEM and the
+SEM over the seeds, greedy's on the same episodes, and whether the generalist targets hold
+(MC >= 95 and CR <= greedy's)."""
+import argparse
+import json
+import os
+import re
+import statistics
+import sys
+
+from report_common import sem_of, write_csv
+
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("eval", help="folder holding s<seed>/<task>-n<N> eval folders")
+    parser.add_argument("--out", help="the CSV to write (atomically)")
+    args = parser.parse_args()
+    cells = {}
+    for seed_dir in sorted(os.listdir(args.eval)):
+        if not re.fullmatch(r"s\d+", seed_dir):
+            continue
+        for case in sorted(os.listdir(os.path.join(args.eval, seed_dir))):
+            match = re.fullmatch(r"(.+)-n(\d+)", case)
+            settings_path = os.path.join(args.eval, seed_dir, case, "settings.json")
+            if not match or not os.path.exists(settings_path):
+                continue
+            run = json.load(open(settings_path))
+            if "beside" not in run:
+                sys.exit(f"generalist_report: {settings_path} has no greedy beside it (ffr eval --beside greedy)")
+            mine = json.load(open(os.path.join(args.eval, seed_dir, case, "summary.json")))
+            cells.setdefault((match[1], int(match[2])), []).append((mine, run["beside"]["summary"]))
+    if not cells:
+        sys.exit(f"generalist_report: no s<seed>/<task>-n<N> folders in {args.eval}")
+    rows = []
+    for (task, n), runs in sorted(cells.items(), key=lambda c: (c[0][1], c[0][0])):
+        row = {"task": task, "modules": n, "seeds": len(runs)}
+        for key in ("MC", "AT", "CR"):
+            values = [mine[key]["mean"] for mine, _ in runs]
+            row[key] = statistics.mean(values)
+            row[key + "_sem"] = statistics.mean(mine[key]["sem"] for mine, _ in runs)
+            row[key + "_seed_sem"] = sem_of(values)
+            row["greedy_" + key] = statistics.mean(greedy[key]["mean"] for _, greedy in runs)
+        row["MC_met"] = row["MC"] >= 95
+        row["CR_met"] = row["CR"] <= row["greedy_CR"]
+        rows.append(row)
+    if args.out:
+        write_csv(rows, args.out)
+    print("| N | task | MC | AT (s) | CR | greedy MC / AT / CR | MC ≥ 95 | CR ≤ greedy |")
+    print("|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        print(f"| {r['modules']} | {r['task']} | {r['MC']:.1f} ± {r['MC_sem']:.1f} [{r['MC_seed_sem']:.1f}] | "
+              f"{r['AT']:.2f} | {r['CR']:.1f} ± {r['CR_sem']:.1f} [{r['CR_seed_sem']:.1f}] | "
+              f"{r['greedy_MC']:.1f} / {r['greedy_AT']:.2f} / {r['greedy_CR']:.1f} | "
+              f"{'met' if r['MC_met'] else '**not met**'} | {'met' if r['CR_met'] else '**not met**'} |")
+
+
+if __name__ == "__main__":
+    main()
