@@ -1,9 +1,8 @@
 #include "env/task.hpp"
 
+#include <array>
 #include <filesystem>
 #include <optional>
-
-#include <array>
 #include <string>
 
 #include "core/error.hpp"
