@@ -1,5 +1,6 @@
-// Environment step cost against a raw Box2D loop of the same world, and batched
-// agent-steps/s at 1 and 2 threads. docs/benchmarks.md has the figures and the command.
+// Environment step cost against a raw Box2D loop of the same world, batched agent-steps/s
+// at 1 and 2 threads, and the cost of a reset, where the task family random draws its
+// shapes and solves its assignment. docs/benchmarks.md has the figures and the command.
 #include <benchmark/benchmark.h>
 #include <box2d/box2d.h>
 
@@ -120,10 +121,22 @@ void batch_step(benchmark::State& state) {
                                                        benchmark::Counter::kIsRate);
 }
 
+/// A reset of r2t (random:0) against one of the family random (random:1), which draws two
+/// shapes and solves the assignment per episode; a new seed each time.
+void env_reset(benchmark::State& state) {
+  EnvSettings settings;
+  settings.task.name = state.range(0) == 1 ? "random" : "r2t";
+  settings.task.modules = static_cast<int>(state.range(1));
+  Env env(std::make_shared<const Task>(make_task(settings.task, settings.world.radius)), settings);
+  std::uint64_t seed = 0;
+  for (auto _ : state) env.reset(++seed);
+}
+
 }  // namespace
 
 BENCHMARK(raw_box2d)->Arg(12)->Arg(20)->Arg(64)->Unit(benchmark::kMicrosecond);
 BENCHMARK(env_step)->Arg(12)->Arg(20)->Arg(64)->Unit(benchmark::kMicrosecond);
 BENCHMARK(batch_step)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(env_reset)->ArgsProduct({{0, 1}, {12, 20, 64}})->ArgNames({"random", "N"})->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();
