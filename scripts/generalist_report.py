@@ -7,11 +7,15 @@ folders laid out as EVAL/s<seed>/<task>-n<N> (docs/results.md, the generalist):
         --episodes 20 --seed 1000 --deterministic --beside greedy --out runs/generalist/eval/s$s/$t-n$n
     done; done; done
     scripts/generalist_report.py runs/generalist/eval --out docs/data/generalist/n20-named.csv
+    scripts/generalist_report.py --curve runs/generalist/n20-12m/runs/appo-random-s{1,2,3}
 
 Per task and N: the mean over the seeds of MC, AT and CR with the mean episode SEM and the
 SEM over the seeds, greedy's on the same episodes, and whether the generalist targets hold
-(MC >= 95 and CR <= greedy's)."""
+(MC >= 95 and CR <= greedy's). --curve prints the learning curve of training runs instead:
+training MC, CR, AT and mean alpha from their metrics.csv, each the mean of the 10 iterations
+up to a budget point, averaged over the runs."""
 import argparse
+import csv
 import json
 import os
 import re
@@ -22,11 +26,39 @@ from report_common import sem_of, write_csv
 
 
 
+CURVE_POINTS = [0.5e6, 1e6, 2e6, 4e6, 6e6, 8e6, 10e6, 12e6]
+CURVE_COLUMNS = ("MC", "CR", "AT", "alpha_mean")
+
+
+def print_curve(runs):
+    """The training curve of `runs`, at each budget point that every run reached."""
+    tables = [list(csv.DictReader(open(os.path.join(run, "metrics.csv")))) for run in runs]
+    print("| agent-steps | training MC | training CR | training AT (s) | mean α |")
+    print("|---|---|---|---|---|")
+    for point in CURVE_POINTS:
+        if any(float(rows[-1]["agent_steps"]) < 0.9 * point for rows in tables):
+            break
+        means = {key: [] for key in CURVE_COLUMNS}
+        for rows in tables:
+            last = max(i for i, row in enumerate(rows) if float(row["agent_steps"]) <= point)
+            window = rows[max(0, last - 9):last + 1]
+            for key in CURVE_COLUMNS:
+                means[key].append(statistics.mean(float(row[key]) for row in window))
+        mc, cr, at, alpha = (statistics.mean(means[key]) for key in CURVE_COLUMNS)
+        print(f"| {point / 1e6:g}M | {mc:.1f} | {cr:.1f} | {at:.2f} | {alpha:.2f} |")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("eval", help="folder holding s<seed>/<task>-n<N> eval folders")
+    parser.add_argument("eval", nargs="?", help="folder holding s<seed>/<task>-n<N> eval folders")
+    parser.add_argument("--curve", nargs="+", metavar="RUN", help="training runs whose learning curve to print")
     parser.add_argument("--out", help="the CSV to write (atomically)")
     args = parser.parse_args()
+    if args.curve:
+        print_curve(args.curve)
+        return
+    if not args.eval:
+        parser.error("give an eval folder, or --curve RUN ...")
     cells = {}
     for seed_dir in sorted(os.listdir(args.eval)):
         if not re.fullmatch(r"s\d+", seed_dir):

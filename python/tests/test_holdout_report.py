@@ -72,3 +72,19 @@ def test_generalist_targets_against_greedy_on_the_same_episodes(tmp_path):
     (tmp_path / "s1" / "r2a-n12" / "settings.json").write_text("{}")
     alone = run("generalist_report.py", str(tmp_path))
     assert alone.returncode != 0 and "no greedy beside it" in alone.stderr
+
+
+def test_generalist_learning_curve_averages_the_last_ten_iterations_over_runs(tmp_path):
+    header = "iteration,agent_steps,MC,CR,AT,alpha_mean\n"
+    for name, offset in (("a", 0.0), ("b", 2.0)):
+        rows = [f"{i},{i * 100000},{90 + offset},{20 + offset},{1.0 + i / 10},{i / 100}\n" for i in range(1, 21)]
+        (tmp_path / name).mkdir()
+        (tmp_path / name / "metrics.csv").write_text(header + "".join(rows))
+    out = run("generalist_report.py", "--curve", str(tmp_path / "a"), str(tmp_path / "b"))
+    assert out.returncode == 0, out.stderr
+    lines = out.stdout.splitlines()
+    # At 1M: iterations 1-10 (AT 1.1-2.0, mean 1.55; alpha 0.055), MC (90 + 92) / 2; 2M: 11-20.
+    assert lines[2] == "| 0.5M | 91.0 | 21.0 | 1.30 | 0.03 |"
+    assert lines[3] == "| 1M | 91.0 | 21.0 | 1.55 | 0.06 |"
+    assert lines[4] == "| 2M | 91.0 | 21.0 | 2.55 | 0.15 |"
+    assert len(lines) == 5, "no run reached 4M"
