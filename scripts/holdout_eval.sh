@@ -13,14 +13,22 @@ out=${2:?usage: holdout_eval.sh POLICY|greedy OUT}
 [[ -x $ffr ]] || { echo "error: $ffr is not built (run scripts/build.sh)" >&2; exit 2; }
 folder=data/tasks/holdout
 pairs=$(python3 -c "import json; print(len(json.load(open('$folder/holdout.json'))['pairs']))")
+mkdir -p "$out"
 for k in $(seq -f %02g 0 $((pairs - 1))); do
   [[ -f $out/$k/summary.json ]] && continue
   task=$folder/$k-start.json:$folder/$k-target.json
   if [[ $controller == greedy ]]; then
-    "$ffr" rollout --task "$task" --controller greedy --episodes 20 --seed 1000 --out "$out/$k" --overwrite >/dev/null
+    run=("$ffr" rollout --task "$task" --controller greedy)
   else
-    "$ffr" eval --policy "$controller" --task "$task" --episodes 20 --seed 1000 --deterministic --out "$out/$k" \
-      --overwrite >/dev/null
+    run=("$ffr" eval --policy "$controller" --task "$task" --deterministic)
   fi
+  # ffr's own progress lines go to a log, shown only when the pair fails.
+  if ! "${run[@]}" --episodes 20 --seed 1000 --out "$out/$k" --overwrite >/dev/null 2>"$out/$k.log"; then
+    cat "$out/$k.log" >&2
+    echo "holdout_eval: pair $k failed" >&2
+    exit 2
+  fi
+  rm -f "$out/$k.log"
+  echo "holdout_eval: pair $((10#$k + 1))/$pairs"
 done
 echo "holdout_eval: $pairs pairs in $out"
