@@ -117,7 +117,7 @@ TEST_F(Cli, ShapesGenerateRandomIsFixedByItsSeedAndValid) {
   const Outcome task = ffr("task show --task rectangle:" + a + " --modules 20");
   EXPECT_EQ(task.status, 0) << task.output;
   expect_usage_error(ffr("shapes generate rectangle --seed 5 --out " + c), "--seed: applies to a random shape only");
-  expect_error(ffr("shapes generate random --modules 8 --holes 2 --out " + c), "8 modules cannot hold 2 holes");
+  expect_error(ffr("shapes generate random --modules 8 --holes 2 --out " + c), "8 modules has 0 to 1 holes");
 }
 
 TEST_F(Cli, TaskShowJsonHoldsTheTablesAssignment) {

@@ -315,6 +315,10 @@ TEST(RandomShapes, HolesStayEnclosedAndOneLoopIsClosed) {
     }
   }
   EXPECT_EQ(make_random_shape(7, 0, 1).name, "random-n7-s0-h1") << "one ring of six and one more module";
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    EXPECT_FALSE(validate(make_random_shape(6, seed, 1)).has_value()) << "the bare ring";
+    EXPECT_FALSE(validate(make_random_shape(12, seed, 2)).has_value()) << "two rings at their largest";
+  }
 }
 
 TEST(RandomShapes, ImpossibleRequestsAreErrorsThatSayWhy) {
@@ -328,9 +332,12 @@ TEST(RandomShapes, ImpossibleRequestsAreErrorsThatSayWhy) {
   };
   EXPECT_THAT(message(5, 0), HasSubstr("needs between 6 and 64 modules, got 5"));
   EXPECT_THAT(message(65, 0), HasSubstr("got 65"));
-  EXPECT_THAT(message(20, 5), HasSubstr("between 0 and 4 holes, got 5"));
+  EXPECT_THAT(message(30, 5), HasSubstr("30 modules has 0 to 4 holes (at most 4, and one per 6 modules), got 5"));
   EXPECT_THAT(message(20, -1), HasSubstr("got -1"));
-  EXPECT_THAT(message(8, 2), HasSubstr("8 modules cannot hold 2 holes"));
+  EXPECT_THAT(message(8, 2), HasSubstr("8 modules has 0 to 1 holes"));
+  EXPECT_EQ(max_random_shape_holes(11), 1);
+  EXPECT_EQ(max_random_shape_holes(12), 2);
+  EXPECT_EQ(max_random_shape_holes(64), 4);
 }
 
 using ResolveShape = test::ScratchFolder;

@@ -14,7 +14,7 @@ double standard_normal(Rng& rng) {
 
 void shuffle(std::span<int> items, Rng& rng) {
   for (int i = static_cast<int>(items.size()) - 1; i > 0; --i) {
-    const int j = std::min(i, static_cast<int>(uniform(rng, 0, i + 1)));
+    const int j = uniform_index(rng, i + 1);
     std::swap(items[static_cast<std::size_t>(i)], items[static_cast<std::size_t>(j)]);
   }
 }

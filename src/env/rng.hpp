@@ -1,4 +1,5 @@
 #pragma once
+#include <algorithm>
 #include <cstdint>
 #include <random>
 #include <span>
@@ -25,6 +26,12 @@ using Rng = std::mt19937_64;
 /// same with every standard library (std::uniform_real_distribution is not portable).
 inline double uniform(Rng& rng, double lo, double hi) {
   return lo + (hi - lo) * static_cast<double>(rng() >> 11) * 0x1.0p-53;
+}
+
+/// Uniform integer in [0, count), count > 0, from uniform(), portable for the same reason
+/// (std::uniform_int_distribution is not).
+inline int uniform_index(Rng& rng, int count) {
+  return std::min(static_cast<int>(uniform(rng, 0, count)), count - 1);
 }
 
 /// Standard normal by Box-Muller on uniform(), portable for the same reason.

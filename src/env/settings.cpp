@@ -97,7 +97,8 @@ void validate(const EnvSettings& s) {
   require_setting(f.message_loss >= 0 && f.message_loss < 1, "faults.message_loss", "must be in [0, 1)", f.message_loss);
   require_setting(s.task.modules >= 1 && s.task.modules <= 64, "task.modules", "must be in [1, 64]", s.task.modules);
   require_setting(s.task.jitter >= 0 && s.task.jitter < 0.25, "task.jitter", "must be in [0, 0.25)", s.task.jitter);
-  require_setting(s.task.holes >= 0 && s.task.holes <= kMaxRandomShapeHoles, "task.holes", "must be in [0, 4]",
+  require_setting(s.task.holes >= 0 && s.task.holes <= kMaxRandomShapeHoles, "task.holes",
+                  "must be in [0, " + std::to_string(kMaxRandomShapeHoles) + "]",
                   s.task.holes);
   require_setting(s.observation.sensing_radius > 0, "observation.sensing_radius", "must be > 0", s.observation.sensing_radius);
   require_setting(s.observation.neighbours >= 0 && s.observation.neighbours <= 63, "observation.neighbours",

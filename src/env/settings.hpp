@@ -55,7 +55,7 @@ struct TaskSettings {
   std::string target;
   int modules = 12;
   /// random: the most holes a drawn shape has; each draw takes 0 to this many, uniformly,
-  /// as many as N modules can ring (N >= 6 h + 1).
+  /// and no more than N / 6 (max_random_shape_holes).
   int holes = 1;
   double jitter = 0.02;       ///< start positions jittered uniformly by up to this much
   bool center_target = true;  ///< place the target centroid on the start centroid

@@ -129,18 +129,14 @@ AxialCell neighbour(const AxialCell& c, int direction) {
   return {c.first + kAxialSteps[direction].first, c.second + kAxialSteps[direction].second};
 }
 
-int pick(Rng& rng, std::size_t count) {
-  return std::min(static_cast<int>(uniform(rng, 0.0, static_cast<double>(count))), static_cast<int>(count) - 1);
-}
-
 /// Hole centres two or three cells apart, each from an earlier one, never adjacent to another.
 std::vector<AxialCell> hole_centres(int holes, Rng& rng) {
   std::vector<AxialCell> centres;
   if (holes > 0) centres.push_back({0, 0});
   while (static_cast<int>(centres.size()) < holes) {
-    AxialCell c = centres[pick(rng, centres.size())];
-    const int distance = 2 + pick(rng, 2);  // 2: the two rings share cells; 3: they touch
-    const int direction = pick(rng, kAxialSteps.size());
+    AxialCell c = centres[uniform_index(rng, static_cast<int>(centres.size()))];
+    const int distance = 2 + uniform_index(rng, 2);  // 2: the two rings share cells; 3: they touch
+    const int direction = uniform_index(rng, static_cast<int>(kAxialSteps.size()));
     for (int k = 0; k < distance; ++k) c = neighbour(c, direction);
     const bool apart = std::all_of(centres.begin(), centres.end(), [&](const AxialCell& h) {
       return hex_distance(c.first - h.first, c.second - h.second) >= 2;
@@ -152,6 +148,7 @@ std::vector<AxialCell> hole_centres(int holes, Rng& rng) {
 
 /// Each hole starts as the full ring of its six neighbours, so it stays enclosed; the
 /// growth then adds a uniformly drawn empty neighbour of the shape until it has n cells.
+/// The rings take at most 6 cells a hole, so they fit whenever holes <= n / 6.
 std::vector<Vec2> random_cells(int n, int holes, Rng& rng) {
   const std::vector<AxialCell> centres = hole_centres(holes, rng);
   const std::set<AxialCell> reserved(centres.begin(), centres.end());
@@ -161,10 +158,6 @@ std::vector<Vec2> random_cells(int n, int holes, Rng& rng) {
     for (int d = 0; d < static_cast<int>(kAxialSteps.size()); ++d) {
       if (!reserved.contains(neighbour(c, d))) shape.insert(neighbour(c, d));
     }
-  }
-  if (static_cast<int>(shape.size()) > n) {
-    throw Error("a random shape of " + std::to_string(n) + " modules cannot hold " + std::to_string(holes) +
-                " holes: their rings alone take " + std::to_string(shape.size()) + " modules");
   }
   std::set<AxialCell> frontier;
   const auto grow_around = [&](const AxialCell& c) {
@@ -176,7 +169,7 @@ std::vector<Vec2> random_cells(int n, int holes, Rng& rng) {
   for (const AxialCell& c : shape) grow_around(c);
   while (static_cast<int>(shape.size()) < n) {
     auto chosen = frontier.begin();
-    std::advance(chosen, pick(rng, frontier.size()));
+    std::advance(chosen, uniform_index(rng, static_cast<int>(frontier.size())));
     const AxialCell cell = *chosen;
     frontier.erase(chosen);
     shape.insert(cell);
@@ -331,10 +324,14 @@ Configuration make_builtin_shape(std::string_view name, int modules, double radi
   return shape_from_cells(std::string(name), layout(modules), radius, name == "phi");
 }
 
+int max_random_shape_holes(int modules) { return std::min(kMaxRandomShapeHoles, modules / 6); }
+
 Configuration make_random_shape(int modules, std::uint64_t seed, int holes, double radius) {
   check_shape_request("random", modules, radius);
-  if (holes < 0 || holes > kMaxRandomShapeHoles) {
-    throw Error("a random shape has between 0 and " + std::to_string(kMaxRandomShapeHoles) + " holes, got " +
+  const int most = max_random_shape_holes(modules);
+  if (holes < 0 || holes > most) {
+    throw Error("a random shape of " + std::to_string(modules) + " modules has 0 to " + std::to_string(most) +
+                " holes (at most " + std::to_string(kMaxRandomShapeHoles) + ", and one per 6 modules), got " +
                 std::to_string(holes));
   }
   Rng rng(mix_seed(seed));

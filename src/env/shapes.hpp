@@ -30,9 +30,13 @@ Configuration make_builtin_shape(std::string_view name, int modules, double radi
 /// which stay empty, and the longest loop of the contact tree is closed as phi's is (one
 /// connector per module allows one loop). The growth may enclose further empty cells. The
 /// links are the contact tree grown as the built-ins' is. Named random-n<N>-s<seed>[-h<holes>].
-/// Throws Error on N outside [kMinShapeModules, kMaxShapeModules], holes outside
-/// [0, kMaxRandomShapeHoles], or holes whose rings need more than N modules.
+/// Throws Error on N outside [kMinShapeModules, kMaxShapeModules] or holes outside
+/// [0, max_random_shape_holes(N)].
 Configuration make_random_shape(int modules, std::uint64_t seed, int holes = 0, double radius = 0.5);
+
+/// The most holes a random shape of N modules has: kMaxRandomShapeHoles, and no more than
+/// the N / 6 whose rings of six fit in N modules.
+int max_random_shape_holes(int modules);
 
 /// Seeds from here up are reserved for held-out shapes (data/tasks/holdout): a training draw
 /// of random shapes must stay below.

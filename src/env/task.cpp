@@ -48,8 +48,7 @@ Configuration family_shape(const std::string& builtin, int modules, double radiu
   if (!builtin.empty()) return make_builtin_shape(builtin, modules, radius);
   Rng rng(draw);
   const std::uint64_t seed = rng() & (kHoldoutShapeSeeds - 1);
-  const int most = std::min(max_holes, (modules - 1) / 6);
-  const int holes = std::min(static_cast<int>(uniform(rng, 0.0, most + 1.0)), most);
+  const int holes = uniform_index(rng, std::min(max_holes, max_random_shape_holes(modules)) + 1);
   return make_random_shape(modules, seed, holes, radius);
 }
 
