@@ -3,6 +3,7 @@
 // to the module that caused a conflict, in the step it caused it.
 #include <gtest/gtest.h>
 
+#include <utility>
 #include <vector>
 
 #include "env/env.hpp"
@@ -96,6 +97,53 @@ TEST(Consequences, ConflictCostIsChargedToTheCauseInTheStepItCausedIt) {
   for (int i = 0; i < kModules; ++i) EXPECT_EQ(free_env.positions()[i], paid_env.positions()[i]);
 }
 
+/// A chain 0 <- 1 <- 2 <- 3 along x; target = start.
+std::shared_ptr<const Task> chain_task() {
+  Configuration c;
+  c.name = "chain";
+  c.positions = {{0, 0}, {1, 0}, {2, 0}, {3, 0}};
+  c.parents = {kNoParent, 0, 1, 2};
+  return std::make_shared<const Task>(make_task("chain", c, c, false));
+}
+
+/// Two episodes of `task` from the same seed, with weak latches (F_break = 5): the second
+/// charges a pulled-apart latch's parent c_b = 0.7, the first does not.
+std::pair<Env, Env> without_and_with_break_cost(std::shared_ptr<const Task> task, int modules) {
+  EnvSettings s = test::scripted_settings(modules);
+  s.faults.latch_break_force = 5.0;
+  EnvSettings paid = s;
+  paid.reward.c_b = 0.7;
+  std::pair<Env, Env> envs{Env(task, s), Env(task, paid)};
+  envs.first.reset(1);
+  envs.second.reset(1);
+  return envs;
+}
+
+TEST(Consequences, BreakCostIsChargedToTheParentOfALatchPulledApart) {
+  // Modules 0 and 1 drive along -x, 2 and 3 along +x: 2's latch onto 1 carries both pairs'
+  // pull and gives way, splitting {0, 1} from {3}. 2 is the cause; 1 held the latch.
+  auto [free_env, paid_env] = without_and_with_break_cost(chain_task(), 4);
+  const std::vector<float> pull{-1, 0, 0, -1, 0, 0, 1, 0, 0, 1, 0, 0};
+  free_env.step(pull);
+  paid_env.step(pull);
+  ASSERT_EQ(paid_env.events().size(), 1u);
+  EXPECT_EQ(paid_env.events()[0].kind, ConflictKind::disintegration);
+  EXPECT_EQ(paid_env.events()[0].cause, 2);
+  EXPECT_EQ(paid_env.events()[0].other, 1);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_NEAR(free_env.rewards()[i] - paid_env.rewards()[i], i == 1 ? 0.7 : 0.0, 1e-6) << "module " << i;
+  }
+
+  // A latch broken by a strike is the striker's alone: no holder is charged.
+  auto [struck, struck_paid] = without_and_with_break_cost(striker_task(), kModules);
+  for (int t = 0; t < 15; ++t) {
+    struck.step(strike(struck));
+    struck_paid.step(strike(struck_paid));
+    for (int i = 0; i < kModules; ++i) EXPECT_EQ(struck.rewards()[i], struck_paid.rewards()[i]) << "step " << t;
+  }
+  ASSERT_EQ(events_of(struck_paid, ConflictKind::disintegration, kStriker), 2) << "the strike broke two latches";
+}
+
 /// The speed at which two modules separate after module 0 coasted into a resting module 1
 /// at full speed (no ground friction, so nothing but the contact changes the velocities).
 double separation_speed(double restitution) {
@@ -130,6 +178,9 @@ TEST(Consequences, NewSettingsAreValidated) {
   EXPECT_THROW(validate(s), Error);
   s = EnvSettings{};
   s.reward.c_c = -0.1;
+  EXPECT_THROW(validate(s), Error);
+  s = EnvSettings{};
+  s.reward.c_b = -1.0;
   EXPECT_THROW(validate(s), Error);
 }
 

@@ -92,7 +92,7 @@ void Env::reset(std::uint64_t seed) {
   step_ = 0;
   done_ = terminated_ = false;
   global_reward_ = 0;
-  causes_ = step_causes_ = 0;
+  causes_ = step_causes_ = step_break_holders_ = 0;
   events_.clear();
   std::fill(latch_strain_.begin(), latch_strain_.end(), 0.0);
   initial_links_ = world_->links();
@@ -130,7 +130,7 @@ void Env::step(std::span<const float> actions) {
   check_actions(actions);
   const int n = size();
   ++step_;
-  step_causes_ = 0;
+  step_causes_ = step_break_holders_ = 0;
   const LinkGraph links_before = world_->links();
   previous_positions_ = positions_;
   const ModuleMask stopped = termination_.terminated();
@@ -161,14 +161,16 @@ void Env::step(std::span<const float> actions) {
       const int parent = world_->parent(i);
       world_->release(i);
       if (is_disintegration(before, world_->links(), i)) {
-        log_conflict(ConflictKind::disintegration, impact_cause(struck, i), parent);
+        const int cause = impact_cause(struck, i);
+        log_conflict(ConflictKind::disintegration, cause, parent);
+        if (cause == i) step_break_holders_ |= module_bit(parent);  // pulled apart, not struck
       }
     }
   }
 
   sense();
   global_reward_ = write_rewards(links_before, links(), task_->target_links, initial_links_, previous_positions_,
-                                 positions_, task_->goal, neighbours_, step_causes_,
+                                 positions_, task_->goal, neighbours_, step_causes_, step_break_holders_,
                                  faults.latch_break_force > 0 ? std::span<const double>(latch_strain_)
                                                               : std::span<const double>(),
                                  settings_.reward, out_.rewards, out_.mean_field_rewards);

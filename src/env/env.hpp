@@ -106,6 +106,7 @@ class Env {
   double global_reward_ = 0;
   ModuleMask causes_ = 0;
   ModuleMask step_causes_ = 0;  ///< modules that caused a conflict in the current step
+  ModuleMask step_break_holders_ = 0;  ///< parents of latches pulled apart into a disintegration this step
   LinkGraph initial_links_;
   DistributedTermination termination_;
   CompletionTracker completion_;

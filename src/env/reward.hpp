@@ -26,13 +26,14 @@ double strain_cost(double strain, const RewardSettings& settings);
 /// Writes the individual rewards (1) and mean-field rewards (5) of all modules and
 /// returns the global reward R^G. `neighbours` are the neighbourhoods after the step;
 /// `conflict_causes` the modules that caused a conflict in it, each charged c_c;
+/// `break_holders` the parents of latches pulled apart into a disintegration, each charged c_b;
 /// `latch_strain` each module's F / F_break in the step (0 when free), charged strain_cost,
 /// or empty when no latch can break.
 double write_rewards(const LinkGraph& links_before, const LinkGraph& links_after,
                      const LinkGraph& target, const LinkGraph& initial,
                      std::span<const Vec2> positions_before, std::span<const Vec2> positions_after,
                      std::span<const Vec2> goals, std::span<const ModuleMask> neighbours,
-                     ModuleMask conflict_causes, std::span<const double> latch_strain,
+                     ModuleMask conflict_causes, ModuleMask break_holders, std::span<const double> latch_strain,
                      const RewardSettings& settings, std::span<float> rewards, std::span<float> mean_field_rewards);
 
 /// Altruism reward (6): R^AS = R + alpha R^MF.

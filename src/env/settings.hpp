@@ -88,6 +88,12 @@ struct RewardSettings {
   double c_s = 0.0;
   /// s0: the strain F / F_break at which the latch-strain cost starts, in [0, 1).
   double strain_onset = 0.5;
+  /// Latch-break cost c_b (ffr's shaping, not in SPEC): R_j - c_b when a latch onto module j
+  /// (j is its parent) gave way under the modules' own pull in the step and split a
+  /// component. SPEC §5 names the child the cause, charged c_c; the parent's side pulled
+  /// too, and c_b gives it the same signal. A latch broken by a strike charges the striker
+  /// only. 0 = off.
+  double c_b = 0.0;
 };
 
 /// Conflict detection (SPEC §5).

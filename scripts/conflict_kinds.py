@@ -1,0 +1,63 @@
+#!/usr/bin/env python3
+"""Count the conflicts of recorded episodes by kind and by when they happened.
+
+Reads the episode records (episodes/*.json) that `ffr rollout --out DIR` or `ffr eval --render
+--out DIR` wrote, and prints one row per folder: the events of each kind (SPEC §5), and how
+many disintegrations fell in the first --early control steps, where a latch that gives way
+under the modules' first pull from rest shows. --csv writes the same rows to a file.
+
+    scripts/conflict_kinds.py runs/greedy-r2a-n20 runs/appo-r2a-n20 --early 2
+"""
+import argparse
+import collections
+import glob
+import json
+import os
+import sys
+
+from report_common import write_csv
+
+KINDS = ("collision", "disintegration", "closure")
+
+
+def count(folder, early):
+    """The episodes of `folder`, its events by kind, and its disintegrations at steps <= early."""
+    paths = sorted(glob.glob(os.path.join(folder, "episodes", "*.json")))
+    if not paths:
+        raise SystemExit(f"error: {folder} holds no episode records (episodes/*.json); "
+                         "write them with ffr rollout --out or ffr eval --render --out")
+    kinds = collections.Counter()
+    early_breaks = 0
+    for path in paths:
+        try:
+            with open(path) as f:
+                events = json.load(f)["events"]
+        except (OSError, ValueError, KeyError) as e:
+            raise SystemExit(f"error: {path} is not an episode record: {e}")
+        for event in events:
+            kinds[event["kind"]] += 1
+            early_breaks += event["kind"] == "disintegration" and event["step"] <= early
+    return {"folder": folder, "episodes": len(paths), **{k: kinds[k] for k in KINDS},
+            f"disintegration_step_le_{early}": early_breaks}
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("folders", nargs="+", help="folders holding episodes/*.json")
+    parser.add_argument("--early", type=int, default=2, help="control steps that count as the start (default 2)")
+    parser.add_argument("--csv", help="also write the rows to this CSV file")
+    args = parser.parse_args(argv)
+    if args.early < 1:
+        parser.error("--early must be >= 1")
+    rows = [count(folder, args.early) for folder in args.folders]
+    columns = list(rows[0])
+    print(" | ".join(columns))
+    for row in rows:
+        print(" | ".join(str(row[c]) for c in columns))
+    if args.csv:
+        write_csv(rows, args.csv)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
