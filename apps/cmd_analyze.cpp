@@ -5,7 +5,9 @@
 #include "analysis/schelling.hpp"
 #include "analysis/termination_analysis.hpp"
 #include "commands.hpp"
+#include "core/file_io.hpp"
 #include "learn/learn_settings.hpp"
+#include "learn/policy.hpp"
 
 namespace ffr::cli {
 namespace {
@@ -105,44 +107,107 @@ struct GeneralizeCommand {
   SettingsOptions options;
   AnalysisOptions ao;
   PolicyOptions po;
-  std::string train, tests;
+  std::string train, tests, holdout = "data/tasks/holdout";
+  std::vector<std::string> given;
+  std::vector<int> test_modules;
   CLI::App* command = nullptr;
 
   void operator()() const;
+  /// --policy mode: the test sets of every --test task, on the first policy's settings.
+  std::vector<TestSet> given_test_sets() const;
 };
+
+std::vector<TestSet> GeneralizeCommand::given_test_sets() const {
+  const EnvSettings base = options.resolve_over_policy(checkpoint_path(given.front()));
+  std::vector<TestSet> sets;
+  for (const std::string& name : split_list(tests, "--test")) {
+    if (name == "holdout") {
+      for (TestSet& set : holdout_test_sets(base, holdout)) sets.push_back(std::move(set));
+      continue;
+    }
+    SettingsOptions each = options;
+    each.task = name;
+    for (const int modules : test_modules.empty() ? std::vector<int>{base.task.modules} : test_modules) {
+      each.modules = modules;
+      EnvSettings env = base;
+      each.apply(env);
+      validate(env);
+      sets.push_back(single_test_set(env));
+    }
+  }
+  return sets;
+}
 
 void GeneralizeCommand::operator()() const {
   GeneralizeOptions o;
-  SettingsOptions each = options;
-  each.task = train;
-  const RunSettings trained = po.run_settings(each);
-  o.train = trained.env;
-  o.policy = po.source(trained.learn);
-  for (const std::string& name : split_list(tests, "--test")) {
-    each.task = name;
-    o.tests.push_back(po.run_settings(each).env);
+  if (given.empty()) {
+    SettingsOptions each = options;
+    each.task = train;
+    const RunSettings trained = po.run_settings(each);
+    o.train = trained.env;
+    o.policy = po.source(trained.learn);
+    for (const std::string& name : split_list(tests, "--test")) {
+      each.task = name;
+      o.tests.push_back(single_test_set(po.run_settings(each).env));
+    }
+    o.planner = ao.planner();
+  } else {
+    o.given = given;
+    o.tests = given_test_sets();
+    o.planner.enabled = false;
   }
   o.test = ao.test;
-  o.planner = ao.planner();
-  o.out = ao.out_or("generalize", o.train.task.name);
+  o.out = ao.out_or("generalize", given.empty() ? o.train.task.name : folder_name(given.front()));
   o.invocation = invocation(*command);
   const GeneralizeResult result = run_generalize(o, stop_on_signal(), true);
-  if (result.complete) std::printf("%s", generalize_csv(o.train.task.name, result.rows).c_str());
+  if (result.complete) std::printf("%s", generalize_csv(result).c_str());
   report_outcome(result, o.out, "generalize");
 }
 
 void add_generalize(CLI::App& analyze, Run& run) {
-  auto* generalize = analyze.add_subcommand("generalize", "A method's policies trained on one task, tested on others");
+  auto* generalize = analyze.add_subcommand(
+      "generalize", "Policies tested on tasks they were not trained on: a method's, or given run folders");
   const auto c = std::make_shared<GeneralizeCommand>();
   c->command = generalize;
   c->options.add_to(*generalize);
   generalize->remove_option(generalize->get_option("--task"));
   c->ao.add_to(*generalize);
   c->po.add_to(*generalize);
-  generalize->add_option("--train", c->train, "The task the policies were trained on, e.g. r2t")->required();
-  generalize->add_option("--test", c->tests, "Comma-separated test tasks with the same number of modules, e.g. r2a,r2phi")
+  auto* train = generalize->add_option("--train", c->train, "The task the method's policies were trained on, e.g. r2t");
+  auto* given = generalize->add_option(
+      "--policy", c->given,
+      "A run folder tested as it is, on any number of modules, beside greedy (repeatable: its seeds, pooled)");
+  generalize->add_option("--test", c->tests,
+                         "Comma-separated test tasks, e.g. r2a,r2phi; with --policy also holdout (the held-out pairs)")
       ->required();
-  generalize->callback([&run, c] { run = [c] { (*c)(); }; });
+  auto* test_modules = generalize->add_option("--test-modules", c->test_modules,
+                                              "With --policy: the numbers of modules of each named test task, "
+                                              "e.g. 12,20,48 (default --modules, else the policy's)")
+                           ->delimiter(',')
+                           ->check(CLI::Range(1, 64));
+  auto* holdout = generalize->add_option("--holdout", c->holdout, "With --policy: the held-out benchmark's folder")
+                      ->capture_default_str();
+  generalize->callback([&run, c, generalize, train, given, test_modules, holdout] {
+    if ((train->count() > 0) == (given->count() > 0)) {
+      throw CLI::ValidationError("--train/--policy", "give one: --train for a method's policies, --policy for run folders");
+    }
+    // Each mode's own flags are refused in the other, rather than silently ignored.
+    const std::vector<std::string> train_only = {"--policies", "--method", "--seeds", "--train-missing", "--steps",
+                                                 "--planner", "--optimizer", "--param", "--plan-config", "--plan-set",
+                                                 "--planner-episodes"};
+    if (given->count() > 0) {
+      for (const std::string& flag : train_only) {
+        if (generalize->get_option(flag)->count() > 0) {
+          throw CLI::ValidationError(flag, "applies to --train; --policy tests the given run folders beside greedy");
+        }
+      }
+    } else {
+      for (const CLI::Option* flag : {test_modules, holdout}) {
+        if (flag->count() > 0) throw CLI::ValidationError(flag->get_name(), "applies to --policy only");
+      }
+    }
+    run = [c] { (*c)(); };
+  });
 }
 
 /// The flags of `ffr analyze termination`, and the work it does with them.

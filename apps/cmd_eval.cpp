@@ -24,18 +24,7 @@ struct EvalCommand {
 
 void EvalCommand::operator()() const {
   const std::string file = checkpoint_path(policy);
-  // The policy's own settings are the base (or --config's, when given); the command
-  // line changes the task or termination on top of them.
-  EnvSettings s;
-  if (options.config.empty()) {
-    nlohmann::json base = PolicyController(file, deterministic, 0).settings().env;
-    apply_overrides(base, options.overrides);
-    from_json(base, s);
-    options.apply(s);
-    validate(s);
-  } else {
-    s = options.resolve();
-  }
+  const EnvSettings s = options.resolve_over_policy(file);
   PolicyController controller(file, deterministic, observation_size(s.observation));
   auto task = std::make_shared<const Task>(make_task(s.task, s.world.radius));
   const std::string run_dir =

@@ -44,6 +44,9 @@ struct SettingsOptions {
   void apply(EnvSettings& env) const;
   /// The file's settings, then --set overrides, then the dedicated flags; validated.
   EnvSettings resolve() const;
+  /// resolve(), with the settings of the policy in `checkpoint` as the base instead of the
+  /// defaults when --config is not given: the command line changes the task on top of them.
+  EnvSettings resolve_over_policy(const std::string& checkpoint) const;
   /// resolve() once per task of a comma-separated --task list (commands over several tasks).
   std::vector<EnvSettings> resolve_each_task() const;
   /// Environment and learner (learn.* overrides allowed), then `learn`: the command's own

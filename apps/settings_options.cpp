@@ -5,6 +5,7 @@
 #include "commands.hpp"
 #include "core/error.hpp"
 #include "core/file_io.hpp"
+#include "learn/policy.hpp"
 
 namespace ffr::cli {
 
@@ -66,6 +67,17 @@ void SettingsOptions::apply(EnvSettings& env) const {
 
 EnvSettings SettingsOptions::resolve() const {
   return load_env_settings(config, overrides, [this](EnvSettings& env) { apply(env); });
+}
+
+EnvSettings SettingsOptions::resolve_over_policy(const std::string& checkpoint) const {
+  if (!config.empty()) return resolve();
+  nlohmann::json base = PolicyController(checkpoint, true, 0).settings().env;
+  apply_overrides(base, overrides);
+  EnvSettings env;
+  from_json(base, env);
+  apply(env);
+  validate(env);
+  return env;
 }
 
 namespace {

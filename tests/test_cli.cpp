@@ -273,6 +273,26 @@ TEST_F(Cli, ExportWritesAPolicyFileAndRefusesToOverwriteIt) {
   EXPECT_FALSE(fs::exists(dir_ / "x.ffrp"));
 }
 
+TEST_F(Cli, GeneralizeTestsAGivenPolicyBesideGreedyAndRefusesMixedModes) {
+  const std::string policy = std::string(FFR_SOURCE_DIR) + "/data/policies/appo-r2t";
+  const std::string out = (dir_ / "gen").string();
+  const Outcome o = ffr("analyze generalize --policy " + policy + " --test r2a --test-modules 6,8 --episodes 1 --out " + out);
+  ASSERT_EQ(o.status, 0) << o.output;
+  EXPECT_THAT(o.output, HasSubstr("r2t,r2a,6,0,policy,"));
+  EXPECT_THAT(o.output, HasSubstr("r2t,r2a,8,0,greedy,"));
+  EXPECT_TRUE(fs::exists(out + "/generalize.csv"));
+  const std::string mode = "give one: --train for a method's policies, --policy for run folders";
+  expect_usage_error(ffr("analyze generalize --test r2a"), "--train/--policy: " + mode);
+  expect_usage_error(ffr("analyze generalize --train r2t --policy " + policy + " --test r2a"), "--train/--policy: " + mode);
+  expect_usage_error(ffr("analyze generalize --policy " + policy + " --test r2a --seeds 1,2"),
+                     "--seeds: applies to --train; --policy tests the given run folders beside greedy");
+  expect_usage_error(ffr("analyze generalize --train r2t --test r2a --test-modules 20"),
+                     "--test-modules: applies to --policy only");
+  expect_error(ffr("analyze generalize --policy " + policy + " --test holdout --holdout " + (dir_ / "none").string() +
+                   " --out " + (dir_ / "h").string()),
+               "holdout.json");
+}
+
 TEST_F(Cli, DatasetRecordsAScriptedControllerInsteadOfThePlanner) {
   const std::string out = (dir_ / "greedy.h5").string();
   const Outcome o = ffr("dataset --controller greedy --task r2t --modules 6 --episodes 2 --seed 4 --out " + out);

@@ -24,6 +24,8 @@
 #include "core/error.hpp"
 #include "core/file_io.hpp"
 #include "env/observation.hpp"
+#include "env/shape_io.hpp"
+#include "env/shapes.hpp"
 #include "learn/trainer.hpp"
 
 #include "scratch.hpp"
@@ -455,13 +457,17 @@ PolicySource tiny_source(const fs::path& policies) {
   return source;
 }
 
+const std::string kGeneralizeHeader =
+    "train_task,test_task,modules,on_task,controller,MC,MC_sem,AT,AT_sem,CR,CR_sem,episodes,seeds,MC_seed_sem,"
+    "CR_seed_sem";
+
 TEST(Generalize, TestsOnOtherTasksBesideTheOnTaskResult) {
   const fs::path policies = tiny_policies("generalize_policies");
   GeneralizeOptions o;
   o.train = tiny_run().env;
   EnvSettings r2a = o.train;
   r2a.task.name = "r2a";
-  o.tests = {r2a, o.train};
+  o.tests = {single_test_set(r2a), single_test_set(o.train)};
   o.policy = tiny_source(policies);
   o.test.episodes = 2;
   o.planner.enabled = false;
@@ -471,11 +477,9 @@ TEST(Generalize, TestsOnOtherTasksBesideTheOnTaskResult) {
   ASSERT_EQ(r.rows.size(), 2u) << "the training task once, then r2a";
   EXPECT_TRUE(r.rows[0].on_task);
   EXPECT_EQ(r.rows[1].task, "r2a");
+  EXPECT_EQ(r.rows[1].modules, "6");
   EXPECT_EQ(r.rows[1].summary.episodes, 2);
-  expect_complete_csv(read_file(o.out + "/generalize.csv"),
-                      "train_task,test_task,on_task,controller,MC,MC_sem,AT,AT_sem,CR,CR_sem,episodes,seeds,"
-                      "MC_seed_sem,CR_seed_sem",
-                      2, 4);
+  expect_complete_csv(read_file(o.out + "/generalize.csv"), kGeneralizeHeader, 2, 5);
   expect_plot(fs::path(o.out) / "generalize");
 }
 
@@ -486,7 +490,7 @@ TEST(Generalize, AnotherNumberOfModulesIsAClearError) {
   EnvSettings bigger = o.train;
   bigger.task.name = "r2a";
   bigger.task.modules = 8;
-  o.tests = {bigger};
+  o.tests = {single_test_set(bigger)};
   o.policy = tiny_source(policies);
   o.planner.enabled = false;
   o.out = (policies / "out").string();
@@ -504,6 +508,77 @@ TEST(Generalize, AnotherNumberOfModulesIsAClearError) {
   o.train.task.name = "r2t";
   o.tests = {};
   EXPECT_THROW(run_generalize(o, never, false), Error);
+}
+
+/// A held-out benchmark of three random pairs in `folder`: two of 6 modules, one of 8.
+void write_holdout(const fs::path& folder) {
+  fs::create_directories(folder);
+  nlohmann::json pairs = nlohmann::json::array();
+  const int modules[] = {6, 8, 6};
+  for (int k = 0; k < 3; ++k) {
+    const std::string stem = "0" + std::to_string(k);
+    save_configuration(make_random_shape(modules[k], 100 + 2 * k, 0), (folder / (stem + "-start.json")).string());
+    save_configuration(make_random_shape(modules[k], 101 + 2 * k, 0), (folder / (stem + "-target.json")).string());
+    pairs.push_back({{"name", "holdout-" + stem}, {"modules", modules[k]},
+                     {"start", {{"file", stem + "-start.json"}}}, {"target", {{"file", stem + "-target.json"}}}});
+  }
+  write_file_atomic((folder / "holdout.json").string(), nlohmann::json{{"pairs", pairs}}.dump());
+}
+
+TEST(Generalize, AGivenPolicyRunsOnEveryNAndTheHeldOutPairsBesideGreedy) {
+  const fs::path policies = tiny_policies("generalize_given");
+  const fs::path holdout = policies / "holdout";
+  write_holdout(holdout);
+  const EnvSettings base = tiny_run().env;
+  GeneralizeOptions o;
+  o.given = {(policies / "ippo1-r2t-s1").string()};
+  EnvSettings r2a8 = base;
+  r2a8.task.name = "r2a";
+  r2a8.task.modules = 8;
+  o.tests = {single_test_set(base), single_test_set(r2a8)};
+  for (TestSet& set : holdout_test_sets(base, holdout.string())) o.tests.push_back(std::move(set));
+  o.test.episodes = 2;
+  o.out = (policies / "out").string();
+  const GeneralizeResult r = run_generalize(o, never, false);
+  ASSERT_TRUE(r.complete);
+  EXPECT_EQ(r.train_task, "r2t");
+  // r2t N=6 (trained on), r2a N=8, holdout N=6 (2 pairs), N=8 (1 pair), all (3): policy, then greedy.
+  ASSERT_EQ(r.rows.size(), 10u);
+  const std::pair<std::string, std::string> sets[] = {{"r2t", "6"}, {"r2a", "8"}, {"holdout", "6"}, {"holdout", "8"},
+                                                      {"holdout", "6-8"}};
+  const int episodes[] = {2, 2, 4, 2, 6};
+  for (std::size_t k = 0; k < 5; ++k) {
+    for (std::size_t c = 0; c < 2; ++c) {
+      const GeneralizeRow& row = r.rows[2 * k + c];
+      EXPECT_EQ(std::pair(row.task, row.modules), sets[k]) << "row " << 2 * k + c;
+      EXPECT_EQ(row.controller, c == 0 ? "policy" : "greedy");
+      EXPECT_EQ(row.reference, c == 1);
+      EXPECT_EQ(row.on_task, k == 0);
+      EXPECT_EQ(row.summary.episodes, episodes[k]) << "row " << 2 * k + c;
+    }
+  }
+  // The pairs together are their episodes pooled: the all-pairs mean weighs each pair's episodes once.
+  const double pooled = (4 * r.rows[4].summary.congruence.mean + 2 * r.rows[6].summary.congruence.mean) / 6;
+  EXPECT_NEAR(r.rows[8].summary.congruence.mean, pooled, 1e-9);
+  const double pooled_greedy = (4 * r.rows[5].summary.conflict_rate.mean + 2 * r.rows[7].summary.conflict_rate.mean) / 6;
+  EXPECT_NEAR(r.rows[9].summary.conflict_rate.mean, pooled_greedy, 1e-9);
+  expect_complete_csv(read_file(o.out + "/generalize.csv"), kGeneralizeHeader, 10, 5);
+  expect_plot(fs::path(o.out) / "generalize");
+}
+
+TEST(Generalize, AMalformedHeldOutManifestIsNamed) {
+  const fs::path folder = scratch("generalize_bad_holdout");
+  fs::create_directories(folder);
+  for (const std::string& text : {std::string("{\"pairs\": [{\"modules\": 6}]}"), std::string("{\"pairs\": []}")}) {
+    write_file_atomic((folder / "holdout.json").string(), text);
+    try {
+      holdout_test_sets(tiny_run().env, folder.string());
+      FAIL() << "no error for " << text;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("holdout.json"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(holdout_test_sets(tiny_run().env, (folder / "absent").string()), Error);
 }
 
 TEST(Generalize, MissingPoliciesAreNamed) {

@@ -281,8 +281,7 @@ MetricsSummary Experiment::evaluate_policies(const std::vector<std::string>& pol
   std::vector<std::vector<EpisodeMetrics>> per_seed;
   for (const std::string& dir : policies) {
     const std::string name = fs::path(dir).filename().string() + "-" + label;
-    per_seed.push_back(evaluate_policy(
-        dir, env, test, (fs::path(out_) / "evaluations" / (file_stem(name) + ".json")).string(), variant));
+    per_seed.push_back(evaluate_policy(dir, env, test, evaluation_file(name), variant));
   }
   return summarize_seeds(per_seed);
 }
@@ -318,22 +317,25 @@ PlannerEvaluation Experiment::evaluate_planner(const PlannerReference& planner, 
           result.at("makespan").get<double>(), result.at("solved").get<int>()};
 }
 
-MetricsSummary Experiment::evaluate_controller(const std::string& name, const EnvSettings& env, const TestEpisodes& test) {
+std::vector<EpisodeMetrics> Experiment::controller_episodes(const std::string& name, const EnvSettings& env,
+                                                            const TestEpisodes& test) {
   auto task = std::make_shared<const Task>(make_task(env.task, env.world.radius));
   const nlohmann::json key = {{"controller", name}, {"env", env}, {"episodes", test.episodes}, {"seed", test.seed}};
-  return summarize(metrics_from_json(cached(reference_file(name, *task), key, [&] {
-                     note("evaluating " + name + " on " + task->name + " (" + std::to_string(task->size()) +
-                          " modules, " + std::to_string(test.episodes) + " episodes)");
-                     const std::unique_ptr<Controller> controller = make_controller(name);
-                     return metrics_to_json(play(task, env, *controller, test.episodes, test.seed, {}, show_progress_));
-                   })),
-                   1);
+  return metrics_from_json(cached(reference_file(name, *task), key, [&] {
+    note("evaluating " + name + " on " + task->name + " (" + std::to_string(task->size()) + " modules, " +
+         std::to_string(test.episodes) + " episodes)");
+    const std::unique_ptr<Controller> controller = make_controller(name);
+    return metrics_to_json(play(task, env, *controller, test.episodes, test.seed, {}, show_progress_));
+  }));
 }
 
 std::string Experiment::reference_file(const std::string& name, const Task& task, const ModuleChange& change) const {
   const std::string label = change_label(change);
-  const std::string stem = name + "-" + task.name + "-n" + std::to_string(task.size()) + (label.empty() ? "" : "-" + label);
-  return (fs::path(out_) / "evaluations" / (file_stem(stem) + ".json")).string();
+  return evaluation_file(name + "-" + task.name + "-n" + std::to_string(task.size()) + (label.empty() ? "" : "-" + label));
+}
+
+std::string Experiment::evaluation_file(const std::string& label) const {
+  return (fs::path(out_) / "evaluations" / (file_stem(label) + ".json")).string();
 }
 
 void Experiment::finish(AnalysisOutcome& outcome, const std::string& name, const std::string& csv, const PlotSpec& plot,

@@ -112,9 +112,17 @@ class Experiment {
   /// planner plans again from the state the change leaves.
   PlannerEvaluation evaluate_planner(const PlannerReference& planner, const EnvSettings& env, std::uint64_t seed,
                                      const EpisodeVariant& variant = {});
-  /// The test episodes of a scripted controller (make_controller's names) on `env`, pooled;
-  /// cached in <out>/evaluations/<name>-<task>-n<modules>.json.
-  MetricsSummary evaluate_controller(const std::string& name, const EnvSettings& env, const TestEpisodes& test);
+  /// The test episodes of a scripted controller (make_controller's names) on `env`, cached
+  /// in <out>/evaluations/<name>-<task>-n<modules>.json.
+  std::vector<EpisodeMetrics> controller_episodes(const std::string& name, const EnvSettings& env,
+                                                  const TestEpisodes& test);
+  /// controller_episodes, pooled.
+  MetricsSummary evaluate_controller(const std::string& name, const EnvSettings& env, const TestEpisodes& test) {
+    return summarize(controller_episodes(name, env, test), 1);
+  }
+
+  /// <out>/evaluations/<label>.json, each character awkward in a file name replaced by '_'.
+  std::string evaluation_file(const std::string& label) const;
 
   /// The closing of every analysis: writes `<out>/<name>.csv`, then the figure
   /// `<out>/<name>.{gp,png,svg}`, then `<out>/manifest.json` (`details` plus the invocation,

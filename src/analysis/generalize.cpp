@@ -1,46 +1,62 @@
 #include "analysis/generalize.hpp"
 
+#include <algorithm>
+#include <filesystem>
+#include <map>
 #include <sstream>
 #include <utility>
 
 #include "analysis/csv_fields.hpp"
 #include "core/error.hpp"
+#include "core/file_io.hpp"
+#include "learn/policy.hpp"
 
 namespace ffr {
+namespace fs = std::filesystem;
 namespace {
 
 /// Policies run only with the number of modules they were trained for: checked before any work.
 void check_module_counts(const GeneralizeOptions& o) {
   const int modules = make_task(o.train.task, o.train.world.radius).size();
-  for (const EnvSettings& test : o.tests) {
-    const Task task = make_task(test.task, test.world.radius);
-    if (task.size() != modules) {
-      throw Error("generalisation needs the training task's number of modules: " + o.train.task.name + " has " +
-                  std::to_string(modules) + " but test task " + task.name + " has " + std::to_string(task.size()) +
-                  " (give both the same --modules)");
+  for (const TestSet& set : o.tests) {
+    for (const EnvSettings& test : set.envs) {
+      const Task task = make_task(test.task, test.world.radius);
+      if (task.size() != modules) {
+        throw Error("generalisation needs the training task's number of modules: " + o.train.task.name + " has " +
+                    std::to_string(modules) + " but test task " + task.name + " has " + std::to_string(task.size()) +
+                    " (give both the same --modules, or test a given --policy)");
+      }
     }
   }
 }
 
-PlotSpec generalize_plot(const GeneralizeOptions& o, const GeneralizeResult& r) {
+/// "r2a N=20": a test set's name in the figure and in progress lines.
+std::string set_label(const GeneralizeRow& row) {
+  return row.task + " N=" + row.modules + (row.on_task ? " (trained on)" : "");
+}
+
+PlotSpec generalize_plot(const GeneralizeOptions& o, const GeneralizeResult& r, const std::string& controller) {
   PlotSpec plot;
-  plot.title = name_of(o.policy.method) + " trained on " + o.train.task.name + ", tested on other tasks (" +
-               count_of(o.policy.seeds.size(), "seed") + " × " +
-               count_of(static_cast<std::size_t>(o.test.episodes), "episode") + ")";
+  plot.title = o.given.empty() ? controller + " trained on " + r.train_task + ", tested on other tasks (" +
+                                     count_of(o.policy.seeds.size(), "seed") + " × " +
+                                     count_of(static_cast<std::size_t>(o.test.episodes), "episode") + ")"
+                               : count_of(o.given.size(), "run") + " trained on " + r.train_task +
+                                     ", beside greedy (" + count_of(static_cast<std::size_t>(o.test.episodes), "episode") +
+                                     " per task and pair)";
   plot.y_from_zero = true;
   plot.x_label = "test task";
   plot.y_label = "MC: shape congruence (%) · CR: conflict rate (% of modules)";
-  // Policy bars in the MC and CR colours of the other figures, the planner's in lighter ones.
-  PlotSeries mc{name_of(o.policy.method) + " MC", SeriesStyle::bars, {}, {}, {}, {}, 0};
-  PlotSeries cr{name_of(o.policy.method) + " CR", SeriesStyle::bars, {}, {}, {}, {}, 1};
-  PlotSeries planner_mc{"planner MC", SeriesStyle::bars, {}, {}, {}, {}, 5};
-  PlotSeries planner_cr{"planner CR", SeriesStyle::bars, {}, {}, {}, {}, 4};
+  const std::string reference = o.given.empty() ? "planner" : "greedy";
+  // Policy bars in the MC and CR colours of the other figures, the reference's in lighter ones.
+  PlotSeries mc{controller + " MC", SeriesStyle::bars, {}, {}, {}, {}, 0};
+  PlotSeries cr{controller + " CR", SeriesStyle::bars, {}, {}, {}, {}, 1};
+  PlotSeries reference_mc{reference + " MC", SeriesStyle::bars, {}, {}, {}, {}, 5};
+  PlotSeries reference_cr{reference + " CR", SeriesStyle::bars, {}, {}, {}, {}, 4};
   for (const GeneralizeRow& row : r.rows) {
-    const bool planner = row.planner;
-    if (!planner) plot.categories.push_back(row.on_task ? row.task + " (trained on)" : row.task);
+    if (!row.reference) plot.categories.push_back(set_label(row));
     const double x = static_cast<double>(plot.categories.size() - 1);
-    PlotSeries& m = planner ? planner_mc : mc;
-    PlotSeries& c = planner ? planner_cr : cr;
+    PlotSeries& m = row.reference ? reference_mc : mc;
+    PlotSeries& c = row.reference ? reference_cr : cr;
     m.x.push_back(x);
     m.y.push_back(row.summary.congruence.mean);
     m.y_err.push_back(row.summary.congruence.sem);
@@ -49,41 +65,127 @@ PlotSpec generalize_plot(const GeneralizeOptions& o, const GeneralizeResult& r) 
     c.y_err.push_back(row.summary.conflict_rate.sem);
   }
   plot.series = {mc, cr};
-  if (o.planner.enabled) {
-    plot.series.push_back(planner_mc);
-    plot.series.push_back(planner_cr);
+  if (!reference_mc.x.empty()) {
+    plot.series.push_back(reference_mc);
+    plot.series.push_back(reference_cr);
   }
   return plot;
 }
 
+/// The policies' test episodes on every environment of `set`, pooled per policy and then
+/// over the policies; each policy's episodes of one environment are cached in
+/// <out>/evaluations/<policy folder>-<task>-n<modules>.json.
+MetricsSummary evaluate_set(Experiment& ex, const std::vector<std::string>& policies, const TestSet& set,
+                            const TestEpisodes& test, const EpisodeVariant& variant) {
+  std::vector<std::vector<EpisodeMetrics>> per_policy;
+  for (const std::string& dir : policies) {
+    std::vector<EpisodeMetrics>& episodes = per_policy.emplace_back();
+    for (const EnvSettings& env : set.envs) {
+      const Task task = make_task(env.task, env.world.radius);
+      const std::string label = fs::path(dir).filename().string() + "-" + task.name + "-n" + std::to_string(task.size());
+      const std::vector<EpisodeMetrics> more = ex.evaluate_policy(dir, env, test, ex.evaluation_file(label), variant);
+      episodes.insert(episodes.end(), more.begin(), more.end());
+    }
+  }
+  return summarize_seeds(per_policy);
+}
+
+/// Greedy's test episodes on every environment of `set`, pooled.
+MetricsSummary greedy_on_set(Experiment& ex, const TestSet& set, const TestEpisodes& test) {
+  std::vector<EpisodeMetrics> episodes;
+  for (const EnvSettings& env : set.envs) {
+    const std::vector<EpisodeMetrics> more = ex.controller_episodes("greedy", env, test);
+    episodes.insert(episodes.end(), more.begin(), more.end());
+  }
+  return summarize(episodes, 1);
+}
+
+/// The training task's name and N as its policies' settings give them.
+std::pair<std::string, int> trained_on(const std::string& dir) {
+  const nlohmann::json env = PolicyController(checkpoint_path(dir), true, 0).settings().env;
+  return {env.at("task").at("name").get<std::string>(), env.at("task").at("modules").get<int>()};
+}
+
 }  // namespace
 
+TestSet single_test_set(const EnvSettings& env) {
+  const Task task = make_task(env.task, env.world.radius);
+  return {task.name, std::to_string(task.size()), {env}};
+}
+
+std::vector<TestSet> holdout_test_sets(const EnvSettings& base, const std::string& folder) {
+  const std::string manifest = (fs::path(folder) / "holdout.json").string();
+  std::map<int, TestSet> by_modules;
+  TestSet all{"holdout", "", {}};
+  try {
+    const nlohmann::json pairs = read_json(manifest).at("pairs");
+    for (const nlohmann::json& pair : pairs) {
+      EnvSettings env = base;
+      env.task.name = "custom";
+      env.task.start = (fs::path(folder) / pair.at("start").at("file").get<std::string>()).string();
+      env.task.target = (fs::path(folder) / pair.at("target").at("file").get<std::string>()).string();
+      const int modules = pair.at("modules").get<int>();
+      env.task.modules = modules;
+      TestSet& set = by_modules.try_emplace(modules, TestSet{"holdout", std::to_string(modules), {}}).first->second;
+      set.envs.push_back(env);
+      all.envs.push_back(env);
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw Error("held-out benchmark " + manifest + " is malformed: " + e.what());
+  }
+  if (all.envs.empty()) throw Error("held-out benchmark " + manifest + " lists no pairs");
+  std::vector<TestSet> sets;
+  for (auto& [modules, set] : by_modules) sets.push_back(std::move(set));
+  all.modules = sets.size() == 1 ? sets.front().modules : sets.front().modules + "-" + sets.back().modules;
+  sets.push_back(std::move(all));
+  return sets;
+}
+
 GeneralizeResult run_generalize(const GeneralizeOptions& o, const std::atomic<bool>& stop, bool show_progress) {
-  check_module_counts(o);
+  const bool given = !o.given.empty();
+  if (!given) check_module_counts(o);
   Experiment ex(o.out, "generalize", o.invocation, stop, show_progress);
   GeneralizeResult result;
   if (!ex.root_only()) return ended_early<GeneralizeResult>(ex);  // under MPI the root does all of it
-  const std::string train_name = make_task(o.train.task, o.train.world.radius).name;
-  std::vector<std::pair<std::string, EnvSettings>> tasks = {{train_name, o.train}};
-  for (const EnvSettings& test : o.tests) {
-    const std::string name = make_task(test.task, test.world.radius).name;
-    if (name != train_name) tasks.emplace_back(name, test);
+  TestSet trained;
+  std::vector<TestSet> sets;
+  if (given) {
+    const auto [task, modules] = trained_on(o.given.front());
+    result.train_task = task;
+    trained = {task, std::to_string(modules), {}};
+    sets = o.tests;
+  } else {
+    trained = single_test_set(o.train);
+    result.train_task = trained.task;
+    sets = {trained};
+    for (const TestSet& set : o.tests) {
+      if (set.task != trained.task || set.modules != trained.modules) sets.push_back(set);
+    }
   }
+  const std::string controller = given ? "policy" : name_of(o.policy.method);
+  const EpisodeVariant variant{given, {}};
   std::vector<std::string> policies;
-  // Finds or trains the policies, then evaluates task after task; false when stopped.
+  // Finds or trains the policies, then evaluates set after set; false when stopped.
   const auto collect = [&] {
-    policies = ex.method_policies(o.policy, o.train);
+    if (given) {
+      for (const std::string& dir : o.given) ex.use_policy(dir);
+      policies = o.given;
+    } else {
+      policies = ex.method_policies(o.policy, o.train);
+    }
     if (policies.empty()) return false;
-    for (std::size_t t = 0; t < tasks.size(); ++t) {
+    for (std::size_t t = 0; t < sets.size(); ++t) {
       if (ex.stopped()) return false;
-      const auto& [name, env] = tasks[t];
-      ex.note("generalize: task " + std::to_string(t + 1) + "/" + std::to_string(tasks.size()) + " " + name);
-      result.rows.push_back(
-          {name, t == 0, name_of(o.policy.method), false, ex.evaluate_policies(policies, env, o.test, "on-" + name)});
-      if (o.planner.enabled) {
-        result.rows.push_back(
-            {name, t == 0, "planner:" + o.planner.settings.planner.name, true,
-             ex.evaluate_planner(o.planner, env, o.test.seed).summary});
+      const TestSet& set = sets[t];
+      const bool on_task = set.task == trained.task && set.modules == trained.modules;
+      ex.note("generalize: task " + std::to_string(t + 1) + "/" + std::to_string(sets.size()) + " " + set.task +
+              " N=" + set.modules);
+      result.rows.push_back({set.task, set.modules, on_task, controller, false, evaluate_set(ex, policies, set, o.test, variant)});
+      if (given) {
+        result.rows.push_back({set.task, set.modules, on_task, "greedy", true, greedy_on_set(ex, set, o.test)});
+      } else if (o.planner.enabled) {
+        result.rows.push_back({set.task, set.modules, on_task, "planner:" + o.planner.settings.planner.name, true,
+                               ex.evaluate_planner(o.planner, set.envs.front(), o.test.seed).summary});
       }
     }
     return true;
@@ -92,28 +194,35 @@ GeneralizeResult run_generalize(const GeneralizeOptions& o, const std::atomic<bo
   result.work = ex.counts();
   if (!collected) return result;
   nlohmann::json tasks_json = nlohmann::json::array();
-  for (const auto& [name, env] : tasks) tasks_json.push_back({{"task", name}, {"settings", env}});
+  for (const TestSet& set : sets) {
+    nlohmann::json envs = nlohmann::json::array();
+    for (const EnvSettings& env : set.envs) envs.push_back(env);
+    tasks_json.push_back({{"task", set.task}, {"modules", set.modules}, {"settings", envs}});
+  }
   const nlohmann::json details = {
-      {"method", name_of(o.policy.method)},
+      {"method", controller},
       {"policies", policies},
-      {"seeds", o.policy.seeds},
-      {"train", {{"task", train_name}, {"settings", o.train}}},
+      {"seeds", given ? nlohmann::json() : nlohmann::json(o.policy.seeds)},
+      {"train", given ? nlohmann::json{{"task", trained.task}, {"modules", trained.modules}}
+                      : nlohmann::json{{"task", trained.task}, {"settings", o.train}}},
       {"tasks", tasks_json},
       {"test", {{"episodes", o.test.episodes}, {"seed", o.test.seed}, {"deterministic", true}}},
-      {"planner", o.planner.enabled ? nlohmann::json{{"settings", o.planner.settings}, {"episodes", o.planner.episodes}}
-                                    : nlohmann::json()}};
-  ex.finish(result, "generalize", generalize_csv(train_name, result.rows), generalize_plot(o, result), details);
+      {"reference", given ? nlohmann::json("greedy")
+                          : o.planner.enabled
+                                ? nlohmann::json{{"settings", o.planner.settings}, {"episodes", o.planner.episodes}}
+                                : nlohmann::json()}};
+  ex.finish(result, "generalize", generalize_csv(result), generalize_plot(o, result, controller), details);
   return result;
 }
 
-std::string generalize_csv(const std::string& train_task, const std::vector<GeneralizeRow>& rows) {
+std::string generalize_csv(const GeneralizeResult& result) {
   std::ostringstream out;
-  out << "train_task,test_task,on_task,controller,MC,MC_sem,AT,AT_sem,CR,CR_sem,episodes,seeds,"
+  out << "train_task,test_task,modules,on_task,controller,MC,MC_sem,AT,AT_sem,CR,CR_sem,episodes,seeds,"
          "MC_seed_sem,CR_seed_sem\n";
-  for (const GeneralizeRow& r : rows) {
+  for (const GeneralizeRow& r : result.rows) {
     const MetricsSummary& s = r.summary;
-    out << train_task << ',' << r.task << ',' << (r.on_task ? 1 : 0) << ',' << r.controller << ','
-        << csv_pair(s.congruence) << ',' << csv_pair(s.average_time) << ',' << csv_pair(s.conflict_rate) << ','
+    out << result.train_task << ',' << r.task << ',' << r.modules << ',' << (r.on_task ? 1 : 0) << ',' << r.controller
+        << ',' << csv_pair(s.congruence) << ',' << csv_pair(s.average_time) << ',' << csv_pair(s.conflict_rate) << ','
         << s.episodes << ',' << s.seeds << ',' << csv_seed_sems(s) << '\n';
   }
   return out.str();
