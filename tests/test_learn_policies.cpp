@@ -21,6 +21,7 @@ struct Shipped {
   const char* task;
   int modules;
   double congruence_floor;  ///< a margin below the MC these 5 episodes gave when it was shipped
+  double break_cost;        ///< reward.c_b of its recipe: 1 from N = 20 up (docs/results.md, round 4)
 };
 
 class ShippedPolicy : public ::testing::TestWithParam<Shipped> {};
@@ -37,6 +38,7 @@ TEST_P(ShippedPolicy, LoadsAndReachesItsCongruence) {
   EXPECT_EQ(policy.info().modules, shipped.modules);
   EXPECT_EQ(policy.settings().learn.algo, Algorithm::appo);
   EXPECT_EQ(policy.settings().learn.base, BaseController::greedy) << "the controller study's recipe";
+  EXPECT_EQ(policy.settings().env.reward.c_b, shipped.break_cost);
   auto task = std::make_shared<const Task>(make_task(s.task, s.world.radius));
   const RolloutResult r = run_rollout(task, s, policy, {.episodes = 5, .seed = 11, .record = false}, false);
   EXPECT_GE(r.summary.congruence.mean, shipped.congruence_floor);
@@ -45,8 +47,12 @@ TEST_P(ShippedPolicy, LoadsAndReachesItsCongruence) {
 // The seed-1 APPO runs of the controller study (docs/results.md); every one gave MC 100 on
 // these 5 episodes when it was shipped.
 INSTANTIATE_TEST_SUITE_P(Tasks, ShippedPolicy,
-                         ::testing::Values(Shipped{"appo-r2t", "r2t", 12, 99.0}, Shipped{"appo-r2a", "r2a", 12, 99.0},
-                                           Shipped{"appo-r2phi", "r2phi", 12, 99.0}),
+                         ::testing::Values(Shipped{"appo-r2t", "r2t", 12, 99.0, 0.0},
+                                           Shipped{"appo-r2a", "r2a", 12, 99.0, 0.0},
+                                           Shipped{"appo-r2phi", "r2phi", 12, 99.0, 0.0},
+                                           Shipped{"appo-r2t-n20", "r2t", 20, 99.0, 1.0},
+                                           Shipped{"appo-r2a-n20", "r2a", 20, 99.0, 1.0},
+                                           Shipped{"appo-r2phi-n20", "r2phi", 20, 99.0, 1.0}),
                          [](const ::testing::TestParamInfo<Shipped>& param) {
                            std::string name = param.param.folder;
                            std::replace(name.begin(), name.end(), '-', '_');
