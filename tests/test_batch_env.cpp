@@ -48,6 +48,78 @@ bool same_metrics(const EpisodeMetrics& a, const EpisodeMetrics& b) {
          a.conflicts == b.conflicts && a.steps == b.steps && a.terminated == b.terminated;
 }
 
+TEST(WorldModules, SpreadsTheRangeEvenlyOverTheWorlds) {
+  TaskSettings t;
+  t.modules = 6;
+  t.modules_max = 10;
+  EXPECT_EQ(world_modules(t, 0, 3), 6);
+  EXPECT_EQ(world_modules(t, 1, 3), 8);
+  EXPECT_EQ(world_modules(t, 2, 3), 10);
+  t.modules = 8;
+  t.modules_max = 32;
+  std::vector<int> n;
+  for (int k = 0; k < 16; ++k) n.push_back(world_modules(t, k, 16));
+  EXPECT_EQ(n.front(), 8);
+  EXPECT_EQ(n.back(), 32);
+  EXPECT_EQ(n[1], 10) << "8 + 24/15 = 9.6, rounded";
+  EXPECT_TRUE(std::ranges::is_sorted(n));
+  EXPECT_EQ(world_modules(t, 0, 1), 8) << "one world: the smallest";
+  t.modules_max = 0;
+  EXPECT_EQ(world_modules(t, 5, 16), 8) << "no range";
+  t.modules_max = 4;
+  EXPECT_EQ(world_modules(t, 5, 16), 8) << "a range below task.modules is none";
+}
+
+TEST(BatchEnv, WorldsOfARangeOfModulesArePaddedToTheLargest) {
+  EnvSettings s = short_episodes();
+  s.task.name = "random";
+  s.task.modules = 6;
+  s.task.modules_max = 10;
+  BatchEnv batch(task_of(s), s, 3, 2, 7);
+  ASSERT_EQ(batch.modules(), 10);
+  EXPECT_EQ(batch.agents(), 30);
+  const int sizes[] = {6, 8, 10};
+  const std::size_t obs = static_cast<std::size_t>(batch.observation_size());
+  // The last world alone, as the third of three run-wide worlds (data-parallel training).
+  BatchEnv last(task_of(s), s, 1, 1, 7, 2, 3);
+  ASSERT_EQ(last.env(0).size(), 10);
+  Rng rng(5);
+  std::vector<float> actions(3 * batch.agents());
+  for (int t = 0; t < 90; ++t) {
+    for (int b = 0; b < 3; ++b) {
+      ASSERT_EQ(batch.env(b).size(), sizes[b]);
+      for (int i = 0; i < 10; ++i) {
+        const std::size_t k = static_cast<std::size_t>(b) * 10 + i;
+        if (i >= sizes[b]) {
+          EXPECT_EQ(batch.active()[k], 0) << "padding never acts";
+          EXPECT_EQ(batch.rewards()[k], 0.0f);
+          for (std::size_t o = 0; o < obs; ++o) ASSERT_EQ(batch.observations()[k * obs + o], 0.0f) << "step " << t;
+        }
+      }
+    }
+    EXPECT_TRUE(same_bits(batch.observations().subspan(20 * obs), last.observations())) << "step " << t;
+    EXPECT_TRUE(same_bits(batch.rewards().subspan(20), last.rewards())) << "step " << t;
+    random_actions(rng, actions);  // the padding's actions too, which must change nothing
+    batch.step(actions);
+    last.step(std::span<const float>(actions).subspan(60));
+  }
+  EXPECT_EQ(batch.episodes_finished(), 6) << "each world ran two 40-step episodes, each a new draw of its own N";
+
+  EnvSettings files = s;
+  files.task.name = "custom";
+  files.task.start = std::string(FFR_SOURCE_DIR) + "/data/shapes/rectangle_12.json";
+  files.task.target = std::string(FFR_SOURCE_DIR) + "/data/shapes/triangle_12.json";
+  files.task.modules = 12;
+  files.task.modules_max = 20;
+  try {
+    BatchEnv fixed(task_of(files), files, 2, 1, 7);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("task.modules_max = 20"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("shape files fix it"), std::string::npos) << e.what();
+  }
+}
+
 TEST(BatchEnv, Shapes) {
   const EnvSettings s = short_episodes();
   BatchEnv batch(task_of(s), s, 3, 2, 7);

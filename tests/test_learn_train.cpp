@@ -176,6 +176,31 @@ double sampled_congruence(const std::string& policy_dir, const RunSettings& s) {
   return r.summary.congruence.mean;
 }
 
+TEST(Training, ABatchOfSeveralModuleCountsTrainsOnePolicyForEach) {
+  for (const std::string algo : {"appo", "copo"}) {
+    RunSettings s = tiny(algo);
+    s.env.task.name = "random";
+    s.env.task.modules = 6;
+    s.env.task.modules_max = 8;
+    s.env.episode.termination = TerminationMode::fixed;  // every module acts for all 40 steps
+    s.env.episode.fixed_steps = 40;
+    const fs::path dir = scratch("module_range_" + algo);
+    Trainer t(s, 3, dir.string());
+    const nlohmann::json row = t.iterate();
+    EXPECT_EQ(row["samples"].get<std::int64_t>(), (6 + 8) * 40) << algo << ": the padding is no sample";
+    t.save_checkpoint();
+    PolicyController policy(dir.string(), true, observation_size(s.env.observation));
+    EXPECT_EQ(policy.info().modules, 8) << "sized for the largest N";
+    for (const int modules : {6, 8}) {
+      EnvSettings test = s.env;
+      test.task.modules = modules;
+      auto task = std::make_shared<const Task>(make_task(test.task, test.world.radius));
+      const RolloutResult r = run_rollout(task, test, policy, {.episodes = 1, .seed = 2, .record = false}, false);
+      EXPECT_EQ(r.metrics.size(), 1u) << algo << " on " << modules << " modules";
+    }
+  }
+}
+
 TEST(Training, ShortTrainingImprovesCongruence) {
   RunSettings s;
   s.learn.base = BaseController::none;  // from scratch, without a conflict cost: the paper's learner

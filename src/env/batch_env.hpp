@@ -15,15 +15,22 @@ namespace ffr {
 /// of threads; each world's episodes are seeded by (run seed, world, episode), so results
 /// are bit-identical whatever the thread count. A world whose episode ends is reset at
 /// once: done(b) says so for one step and final_metrics(b) keeps the finished figures.
+///
+/// With task.modules_max, worlds differ in N (world_modules): every world has a block of
+/// modules() = the largest N slots, its own modules first; the slots beyond its N are
+/// padding that never acts (active 0) and reads zeros.
 class BatchEnv {
  public:
   /// `first_world`: the run-wide index of world 0 here, for a process that steps worlds
-  /// first_world, first_world + 1, ... of a larger set (data-parallel training); episode
-  /// seeds follow the run-wide index.
+  /// first_world, first_world + 1, ... of `total_worlds` (data-parallel training; 0 = just
+  /// these); episode seeds and each world's N follow the run-wide index. `task` serves the
+  /// worlds with its N; the others make their own from the settings. Throws Error when
+  /// the settings ask for a range of N that the task's shape files fix.
   BatchEnv(std::shared_ptr<const Task> task, const EnvSettings& settings, int worlds,
-           int threads, std::uint64_t seed, int first_world = 0);
+           int threads, std::uint64_t seed, int first_world = 0, int total_worlds = 0);
 
   int worlds() const { return static_cast<int>(envs_.size()); }
+  /// Slots per world: the largest N of the batch.
   int modules() const { return modules_; }
   int observation_size() const { return observation_size_; }
   int agents() const { return worlds() * modules_; }
@@ -58,8 +65,10 @@ class BatchEnv {
   /// Auto-reset: world b starts its next episode, keeping the finished one's last rewards.
   void restart_world(int b);
   void set_active(int b);
+  /// World b's own actions: the first N_b rows of its block of `actions`.
+  std::span<const float> world_actions(int b, std::span<const float> actions) const;
 
-  int modules_;
+  int modules_ = 0;
   int observation_size_;
   std::uint64_t seed_;
   int first_world_;

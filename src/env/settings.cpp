@@ -38,6 +38,7 @@ struct EnvSettingsFields {
     visit("task", "start", s.task.start);
     visit("task", "target", s.task.target);
     visit("task", "modules", s.task.modules);
+    visit("task", "modules_max", s.task.modules_max);
     visit("task", "holes", s.task.holes);
     visit("task", "jitter", s.task.jitter);
     visit("task", "center_target", s.task.center_target);
@@ -97,6 +98,8 @@ void validate(const EnvSettings& s) {
   require_setting(f.sensor_noise >= 0, "faults.sensor_noise", "must be >= 0", f.sensor_noise);
   require_setting(f.message_loss >= 0 && f.message_loss < 1, "faults.message_loss", "must be in [0, 1)", f.message_loss);
   require_setting(s.task.modules >= 1 && s.task.modules <= 64, "task.modules", "must be in [1, 64]", s.task.modules);
+  require_setting(s.task.modules_max >= 0 && s.task.modules_max <= 64, "task.modules_max",
+                  "must be in [0, 64] (0 = no range)", s.task.modules_max);
   require_setting(s.task.jitter >= 0 && s.task.jitter < 0.25, "task.jitter", "must be in [0, 0.25)", s.task.jitter);
   require_setting(s.task.holes >= 0 && s.task.holes <= kMaxRandomShapeHoles, "task.holes",
                   "must be in [0, " + std::to_string(kMaxRandomShapeHoles) + "]",

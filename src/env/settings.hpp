@@ -54,6 +54,12 @@ struct TaskSettings {
   std::string start;
   std::string target;
   int modules = 12;
+  /// Training batches whose worlds differ in N (ffr's extension): world k of B gets
+  /// N_k = modules + round(k (modules_max - modules) / (B - 1)), evenly from modules to
+  /// modules_max, for built-in and random shapes (shape files fix N). A value at or below
+  /// `modules` (the default 0) is no range: every world has `modules`. One Env, as in
+  /// ffr eval or rollout, plays `modules`.
+  int modules_max = 0;
   /// random: the most holes a drawn shape has; each draw takes 0 to this many, uniformly,
   /// and no more than N / 6 (max_random_shape_holes).
   int holes = 1;

@@ -104,6 +104,13 @@ Task make_task_from_state(std::string name, Configuration start, Configuration t
 
 bool is_task_family(const TaskSettings& settings) { return settings.name == "random"; }
 
+int world_modules(const TaskSettings& settings, int world, int worlds) {
+  const int span = settings.modules_max - settings.modules;
+  if (span <= 0 || worlds < 2) return settings.modules;
+  // Rounded to nearest, in integers: both ends are reached exactly.
+  return settings.modules + (2 * world * span + (worlds - 1)) / (2 * (worlds - 1));
+}
+
 Task draw_task(const TaskSettings& settings, double radius, std::uint64_t episode_seed) {
   if (!is_task_family(settings)) return make_task(settings, radius);
   // A shape file fixes its side and the module count; a built-in or a draw takes task.modules.

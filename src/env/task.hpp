@@ -52,4 +52,8 @@ bool is_task_family(const TaskSettings& settings);
 /// task.target fixes a side), named "<start>:<target>"; otherwise make_task(settings).
 Task draw_task(const TaskSettings& settings, double radius, std::uint64_t episode_seed);
 
+/// N of world `world` of a batch of `worlds` (TaskSettings::modules_max): evenly spaced
+/// from task.modules to task.modules_max, both included; task.modules when there is no range.
+int world_modules(const TaskSettings& settings, int world, int worlds);
+
 }  // namespace ffr

@@ -113,10 +113,11 @@ Trainer::Trainer(const RunSettings& settings, std::uint64_t seed, std::string di
   retain_freed_memory();
   torch::manual_seed(seed);
   task_ = std::make_shared<const Task>(make_task(settings_.env.task, settings_.env.world.radius));
-  method_ = make_method(settings_.learn, task_->size());
   const LearnSettings& l = settings_.learn;
   const int worlds = l.worlds / group_.size();
-  env_ = std::make_unique<BatchEnv>(task_, settings_.env, worlds, l.env_threads, seed, group_.rank() * worlds);
+  env_ = std::make_unique<BatchEnv>(task_, settings_.env, worlds, l.env_threads, seed, group_.rank() * worlds, l.worlds);
+  // Sized for the batch's largest N: a module's slot (and APPO's alpha) is its index in its world.
+  method_ = make_method(settings_.learn, env_->modules());
   env_->set_auto_reset(false);
   const int obs = env_->observation_size();
   learner_ = std::make_unique<PpoLearner>(l, *method_, obs, method_->critic_input_size(obs), group_);
@@ -134,7 +135,7 @@ bool Trainer::run(const std::atomic<bool>& stop, bool show_progress) {
     write_json_atomic(dir_ + "/settings.json", {{"command", "train"},
                                                 {"seed", seed_},
                                                 {"task", task_->name},
-                                                {"modules", task_->size()},
+                                                {"modules", env_->modules()},
                                                 {"observation_size", env_->observation_size()},
                                                 {"processes", group_.size()},
                                                 {"settings", run_settings_to_json(settings_)},
@@ -187,7 +188,7 @@ void Trainer::set_demonstrations(Demonstrations demos) {
 
 InitializedParts Trainer::init_from(const std::string& path) {
   if (iteration_ > 0) throw Error("learn.init_from starts a run; it comes before the first iteration");
-  return init_from_checkpoint(path, settings_, *method_, task_->size(), env_->observation_size(), *learner_);
+  return init_from_checkpoint(path, settings_, *method_, env_->modules(), env_->observation_size(), *learner_);
 }
 
 CloningStats Trainer::warm_start(Demonstrations demos) {
@@ -265,7 +266,7 @@ std::optional<nlohmann::json> Trainer::iterate_unless(const std::atomic<bool>& s
       torch::from_blob(buf.raw.all().data(), {static_cast<long>(used) * a, kAct}).index_select(0, index).clone();
   batch.log_probs =
       torch::from_blob(buf.log_probs.all().data(), {static_cast<long>(used) * a}).index_select(0, index).clone();
-  batch.modules = index.remainder(task_->size());
+  batch.modules = index.remainder(env_->modules());
   batch.noise = torch::from_blob(buf.noise.data(), {a}).index_select(0, index.remainder(a)).clone();
 
   const LearnSettings& l = settings_.learn;
@@ -325,12 +326,12 @@ int Trainer::collect(Buffers& buf, const std::atomic<bool>& stop) {
 }
 
 void Trainer::begin_rollout(Buffers& buf) {
-  const int n = task_->size();
+  const int n = env_->modules();
   env_->reset(static_cast<std::uint64_t>(iteration_));
   for (int b = 0; b < env_->worlds(); ++b) {
     const std::span<float> coordination = std::span(buf.coordination).subspan(static_cast<std::size_t>(b) * n, n);
     method_->begin_episode(coordination, std::span(buf.noise).subspan(static_cast<std::size_t>(b) * n, n), rng_);
-    env_->env(b).set_coordination(coordination);
+    env_->env(b).set_coordination(coordination.first(static_cast<std::size_t>(env_->env(b).size())));
   }
   buf.valid.fill(0.0f);
   buf.done.fill(1.0f);
@@ -347,7 +348,7 @@ bool Trainer::any_world_running() const {
 }
 
 void Trainer::store_state(Buffers& buf, int t) const {
-  const int n = task_->size();
+  const int n = env_->modules();
   std::ranges::copy(env_->observations(), buf.observations.step(t).begin());
   for (int b = 0; b < env_->worlds(); ++b) std::ranges::copy(env_->env(b).neighbours(), &buf.neighbours.at(t, b * n));
 }
@@ -388,7 +389,7 @@ void Trainer::sample_actions(Buffers& buf, int t) {
 }
 
 void Trainer::step_worlds(Buffers& buf, int t) {
-  const int n = task_->size();
+  const int n = env_->modules();
   // A module-step is a sample when the module acted: its world ran and it had not stopped.
   std::ranges::copy(env_->active(), buf.acting.begin());
   env_->step(buf.clipped.step(t));
@@ -413,7 +414,7 @@ void Trainer::step_worlds(Buffers& buf, int t) {
 void Trainer::write_critic_inputs(Buffers& buf, int last) const {
   for (int s = 0; s <= last; ++s) {
     const RolloutState state{buf.observations.step(s), buf.clipped.step(s), buf.neighbours.step(s), buf.obs,
-                             task_->size()};
+                             env_->modules()};
     for (int k = 0; k < buf.agents; ++k) method_->critic_input(state, k, buf.critic_inputs.row(s, k));
   }
 }
@@ -482,7 +483,7 @@ void Trainer::save_checkpoint() const {
     }
   }
   if (!group_.is_root()) return;
-  const CheckpointInfo info{seed_,       iteration_, agent_steps_, elapsed_, env_->observation_size(), task_->size(),
+  const CheckpointInfo info{seed_,       iteration_, agent_steps_, elapsed_, env_->observation_size(), env_->modules(),
                             run_settings_to_json(settings_), generators[0], history_,
                             std::vector<std::string>(generators.begin() + 1, generators.end())};
   write_checkpoint(dir_ + "/checkpoint.pt", info, *learner_);
