@@ -13,7 +13,10 @@ Per task and N: the mean over the seeds of MC, AT and CR with the mean episode S
 SEM over the seeds, greedy's on the same episodes, and whether the generalist targets hold
 (MC >= 95 and CR <= greedy's). --curve prints the learning curve of training runs instead:
 training MC, CR, AT and mean alpha from their metrics.csv, each the mean of the 10 iterations
-up to a budget point, averaged over the runs."""
+up to a budget point, averaged over the runs. --checks counts the generalist issue's 21 checks
+in the CSV of `ffr analyze generalize --policy ... --test r2t,r2a,r2phi,random,holdout
+--test-modules 12,20,48`, against the specialists' MC in --specialists CSV:N ... (compare
+tables of the controller study, their appo rows)."""
 import argparse
 import csv
 import json
@@ -48,14 +51,71 @@ def print_curve(runs):
         print(f"| {point / 1e6:g}M | {mc:.1f} | {cr:.1f} | {at:.2f} | {alpha:.2f} |")
 
 
+NAMED = ("r2t", "r2a", "r2phi")
+
+
+def generalist_checks(analysis, specialists):
+    """The 21 checks (name, met, detail) of an analyze-generalize CSV: zero-shot MC >= 95 and CR
+    <= greedy's on the named tasks at N = 12 and 20 (12), random at N = 48 within 5 MC points of
+    greedy (1), the held-out pairs' MC >= 95 and CR <= greedy's (2), and MC within 2 points of
+    the specialist on each named task at N = 12 and 20 (6)."""
+    rows = {(r["test_task"], r["modules"], r["controller"]): r for r in csv.DictReader(open(analysis))}
+
+    def cell(task, modules, controller="policy"):
+        row = rows.get((task, modules, controller))
+        if row is None:
+            sys.exit(f"generalist_report: {analysis} has no {controller} row for {task} at N = {modules}")
+        return float(row["MC"]), float(row["CR"])
+
+    checks = []
+    for n in ("12", "20"):
+        for task in NAMED:
+            (mc, cr), (_, greedy_cr) = cell(task, n), cell(task, n, "greedy")
+            checks.append((f"{task} N={n} MC >= 95", mc >= 95, f"{mc:.1f}"))
+            checks.append((f"{task} N={n} CR <= greedy", cr <= greedy_cr, f"{cr:.1f} against {greedy_cr:.1f}"))
+    (mc, _), (greedy_mc, _) = cell("random", "48"), cell("random", "48", "greedy")
+    checks.append(("random N=48 MC within 5 of greedy", mc >= greedy_mc - 5, f"{mc:.1f} against {greedy_mc:.1f}"))
+    every = [m for (task, m, c) in rows if task == "holdout" and c == "policy" and "-" in m]
+    if not every:
+        sys.exit(f"generalist_report: {analysis} has no row of all held-out pairs (test holdout)")
+    (mc, cr), (_, greedy_cr) = cell("holdout", every[0]), cell("holdout", every[0], "greedy")
+    checks.append(("held out MC >= 95", mc >= 95, f"{mc:.1f}"))
+    checks.append(("held out CR <= greedy", cr <= greedy_cr, f"{cr:.1f} against {greedy_cr:.1f}"))
+    for spec in specialists:
+        path, _, n = spec.rpartition(":")
+        if not path or n not in ("12", "20"):
+            sys.exit(f"generalist_report: --specialists takes CSV:N with N 12 or 20, got '{spec}'")
+        table = {r["task"]: float(r["MC"]) for r in csv.DictReader(open(path)) if r["method"] == "appo"}
+        for task in NAMED:
+            if task not in table:
+                sys.exit(f"generalist_report: {path} has no appo row for {task}")
+            mc, _ = cell(task, n)
+            checks.append((f"{task} N={n} MC within 2 of the specialist", mc >= table[task] - 2,
+                           f"{mc:.1f} against {table[task]:.1f}"))
+    return checks
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("eval", nargs="?", help="folder holding s<seed>/<task>-n<N> eval folders")
     parser.add_argument("--curve", nargs="+", metavar="RUN", help="training runs whose learning curve to print")
     parser.add_argument("--out", help="the CSV to write (atomically)")
+    parser.add_argument("--checks", metavar="CSV", help="an analyze-generalize CSV whose 21 checks to count")
+    parser.add_argument("--specialists", nargs="+", default=[], metavar="CSV:N",
+                        help="with --checks: the specialists' compare tables at N = 12 and 20")
     args = parser.parse_args()
     if args.curve:
         print_curve(args.curve)
+        return
+    if args.checks:
+        if len(args.specialists) != 2:
+            parser.error("--checks needs --specialists for N = 12 and N = 20")
+        checks = generalist_checks(args.checks, args.specialists)
+        print("| check | met | value |")
+        print("|---|---|---|")
+        for name, met, detail in checks:
+            print(f"| {name} | {'met' if met else '**not met**'} | {detail} |")
+        print(f"{sum(met for _, met, _ in checks)} of {len(checks)} checks met")
         return
     if not args.eval:
         parser.error("give an eval folder, or --curve RUN ...")

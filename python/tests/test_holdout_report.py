@@ -88,3 +88,51 @@ def test_generalist_learning_curve_averages_the_last_ten_iterations_over_runs(tm
     assert lines[3] == "| 1M | 91.0 | 21.0 | 1.55 | 0.06 |"
     assert lines[4] == "| 2M | 91.0 | 21.0 | 2.55 | 0.15 |"
     assert len(lines) == 5, "no run reached 4M"
+
+
+def write_analysis(path, policy_mc=96.0, holdout_mc=95.5):
+    """An analyze-generalize CSV: the policy at `policy_mc` and CR 1 everywhere, greedy at MC 99 and CR 2."""
+    header = ("train_task,test_task,modules,on_task,controller,MC,MC_sem,AT,AT_sem,CR,CR_sem,episodes,seeds,"
+              "MC_seed_sem,CR_seed_sem\n")
+    lines = []
+    cells = [(t, n) for n in ("12", "20") for t in ("r2t", "r2a", "r2phi")] + [("random", "48")]
+    for task, n in cells + [("holdout", "8-32")]:
+        mc = holdout_mc if task == "holdout" else policy_mc
+        lines.append(f"random,{task},{n},0,policy,{mc},0.5,1.0,0.1,1.0,0.2,60,3,0.3,0.1\n")
+        lines.append(f"random,{task},{n},0,greedy,99,0,1.0,0.1,2.0,0.2,20,1,,\n")
+    path.write_text(header + "".join(lines))
+
+
+def write_specialists(path, mc):
+    path.write_text("task,method,MC,MC_sem\n" + "".join(f"{t},appo,{mc},0\n" for t in ("r2t", "r2a", "r2phi")))
+
+
+def test_generalist_checks_count_the_21(tmp_path):
+    write_analysis(tmp_path / "a.csv")
+    write_specialists(tmp_path / "s12.csv", 97.0)  # within 2 of 96
+    write_specialists(tmp_path / "s20.csv", 99.0)  # 3 above 96: missed
+    out = run("generalist_report.py", "--checks", str(tmp_path / "a.csv"), "--specialists",
+              f"{tmp_path / 's12.csv'}:12", f"{tmp_path / 's20.csv'}:20")
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.splitlines()[-1] == "18 of 21 checks met"
+    assert "| r2a N=20 MC within 2 of the specialist | **not met** | 96.0 against 99.0 |" in out.stdout
+    assert "| random N=48 MC within 5 of greedy | met | 96.0 against 99.0 |" in out.stdout
+    write_analysis(tmp_path / "b.csv", policy_mc=93.0, holdout_mc=94.9)
+    out = run("generalist_report.py", "--checks", str(tmp_path / "b.csv"), "--specialists",
+              f"{tmp_path / 's12.csv'}:12", f"{tmp_path / 's20.csv'}:20")
+    # MC 93: the six MC >= 95 checks, the held-out MC, N = 48 (6 below greedy) and every specialist check fail.
+    assert out.stdout.splitlines()[-1] == "7 of 21 checks met", out.stdout
+
+
+def test_generalist_checks_refuse_missing_rows_and_specialists(tmp_path):
+    write_analysis(tmp_path / "a.csv")
+    out = run("generalist_report.py", "--checks", str(tmp_path / "a.csv"))
+    assert out.returncode != 0 and "--specialists" in out.stderr
+    (tmp_path / "short.csv").write_text((tmp_path / "a.csv").read_text().split("random,random")[0])
+    write_specialists(tmp_path / "s.csv", 97.0)
+    out = run("generalist_report.py", "--checks", str(tmp_path / "short.csv"), "--specialists",
+              f"{tmp_path / 's.csv'}:12", f"{tmp_path / 's.csv'}:20")
+    assert out.returncode != 0 and "no policy row for random at N = 48" in out.stderr
+    out = run("generalist_report.py", "--checks", str(tmp_path / "a.csv"), "--specialists",
+              f"{tmp_path / 's.csv'}:12", f"{tmp_path / 's.csv'}:32")
+    assert out.returncode != 0 and "CSV:N with N 12 or 20" in out.stderr
