@@ -87,3 +87,15 @@ def test_active_drops_for_stopped_modules_until_their_world_restarts():
                 stopped_seen |= bool(np.any(env.active[b] < previous[b]))
         previous = env.active.copy()
     assert stopped_seen and restarts > 0
+
+
+def test_worlds_of_several_module_counts_are_padded_and_the_padding_never_acts():
+    env = ffr.BatchEnv(task="random", worlds=3, modules=6, threads=1, seed=2, overrides={"task.modules_max": 10})
+    observations = env.reset()
+    assert env.modules == 10 and observations.shape == (3, 10, env.observation_size)
+    rng = np.random.default_rng(1)
+    for _ in range(5):
+        env.step(rng.uniform(-1, 1, size=(3, 10, 3)).astype(np.float32))
+        for world, n in enumerate((6, 8, 10)):
+            assert env.active[world, :n].any() and not env.active[world, n:].any()
+            assert not observations[world, n:].any() and not env.rewards[world, n:].any()
