@@ -12,7 +12,8 @@ inline EnvSettings scripted_settings(int modules) {
   s.episode.termination = TerminationMode::fixed;
   s.episode.fixed_steps = 1000;
   s.episode.t_max = 1000;
-  s.reward.c_c = 0;  // rewards as equation (1) gives them; a test of the cost sets its own
+  s.reward.c_c = 0;  // rewards as equation (1) gives them; a test of a cost sets its own
+  s.reward.c_b = 0;
   return s;
 }
 

@@ -162,6 +162,19 @@ TEST(Methods, GradientClippingIsPerNetworkSoCriticsDoNotShrinkTheActorsStep) {
   for (std::size_t k = 0; k < one.size(); ++k) EXPECT_TRUE(torch::allclose(one[k], three[k], 1e-6, 1e-7)) << k;
 }
 
+TEST(LearnSettings, AStoredRunWithoutASettingAddedSinceReadsAsItRan) {
+  // Runs stored before reward.c_b existed trained without it: they read back 0, not today's
+  // default of 1, while a stored value, and a user's settings file, keep theirs.
+  nlohmann::json old = run_settings_to_json(RunSettings{});
+  ASSERT_EQ(old["reward"]["c_b"], 1.0) << "the default this test is about";
+  old["reward"].erase("c_b");
+  EXPECT_EQ(run_settings_from_json(with_settings_added_since(old)).env.reward.c_b, 0.0);
+  EXPECT_EQ(run_settings_from_json(old).env.reward.c_b, 1.0) << "a settings file without it gets the default";
+  old["reward"]["c_b"] = 2.5;
+  EXPECT_EQ(run_settings_from_json(with_settings_added_since(old)).env.reward.c_b, 2.5);
+  EXPECT_EQ(with_settings_added_since(nlohmann::json::array()), nlohmann::json::array()) << "left for the reader to refuse";
+}
+
 TEST(LearnSettings, RetiredHorizonIsAcceptedAndDropped) {
   // Checkpoints written while learn.horizon existed name it; they still load.
   nlohmann::json old = run_settings_to_json(RunSettings{});

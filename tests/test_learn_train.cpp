@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "analysis/rollout_output.hpp"
+#include "analysis/run_folders.hpp"
 #include "core/error.hpp"
 #include "env/observation.hpp"
 #include "learn/policy.hpp"
@@ -197,6 +198,17 @@ TEST(Training, ABatchOfSeveralModuleCountsTrainsOnePolicyForEach) {
       auto task = std::make_shared<const Task>(make_task(test.task, test.world.radius));
       const RolloutResult r = run_rollout(task, test, policy, {.episodes = 1, .seed = 2, .record = false}, false);
       EXPECT_EQ(r.metrics.size(), 1u) << algo << " on " << modules << " modules";
+    }
+    // An analysis takes it for every N of its range, and refuses the others with the range.
+    EnvSettings seven = s.env, nine = s.env;
+    seven.task.modules = 7;
+    nine.task.modules = 9;
+    EXPECT_NO_THROW(load_policy(dir.string(), seven));
+    try {
+      load_policy(dir.string(), nine);
+      FAIL() << "no error";
+    } catch (const Error& e) {
+      EXPECT_THAT(e.what(), ::testing::HasSubstr("with 6 to 8 modules but task random has 9"));
     }
   }
 }

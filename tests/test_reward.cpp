@@ -209,7 +209,7 @@ TEST(WriteRewards, ConflictCostGoesToTheCauseAndBreakCostToTheHolder) {
   EXPECT_FLOAT_EQ(r[2], -3.5f) << "caused a conflict, and held a latch that gave way";
   s.c_b = 0.0;
   r = rewards_at_rest(s, module_bit(2), module_bit(1) | module_bit(2), {});
-  EXPECT_EQ(r[1], 0.0f) << "off by default";
+  EXPECT_EQ(r[1], 0.0f) << "off at 0";
   EXPECT_FLOAT_EQ(r[2], -3.0f);
 }
 

@@ -67,12 +67,16 @@ std::unique_ptr<PolicyController> load_policy(const std::string& dir, const EnvS
   auto policy = std::make_unique<PolicyController>(dir, true, observation_size(env.observation));
   if (any_module_count) return policy;
   const EnvSettings& trained = policy->settings().env;
-  const int trained_modules = policy->info().modules;
+  // A batch over a range of N (task.modules_max) trained the policy for every N in it.
+  const int largest = policy->info().modules;
+  const int smallest = trained.task.modules_max > trained.task.modules ? trained.task.modules : largest;
   const int modules = make_task(env.task, env.world.radius).size();
-  if (trained_modules != modules) {
-    throw Error("policy '" + dir + "' was trained on task " + trained.task.name + " with " +
-                std::to_string(trained_modules) + " modules but task " + env.task.name + " has " +
-                std::to_string(modules) + " (a policy runs only with the number of modules it was trained for)");
+  if (modules < smallest || modules > largest) {
+    const std::string trained_for = smallest == largest ? std::to_string(largest) : std::to_string(smallest) +
+                                                                                         " to " + std::to_string(largest);
+    throw Error("policy '" + dir + "' was trained on task " + trained.task.name + " with " + trained_for +
+                " modules but task " + env.task.name + " has " + std::to_string(modules) +
+                " (a policy runs only with the number of modules it was trained for)");
   }
   return policy;
 }

@@ -98,8 +98,9 @@ struct RewardSettings {
   /// (j is its parent) gave way under the modules' own pull in the step and split a
   /// component. SPEC §5 names the child the cause, charged c_c; the parent's side pulled
   /// too, and c_b gives it the same signal. A latch broken by a strike charges the striker
-  /// only. 0 = off.
-  double c_b = 0.0;
+  /// only. 0 = off; 1 is the controller study's recipe (docs/results.md, round 4), and the
+  /// presets of data/configs/ keep it off.
+  double c_b = 1.0;
 };
 
 /// Conflict detection (SPEC §5).

@@ -59,7 +59,7 @@ CheckpointInfo parse_info(const std::string& path, const nlohmann::json& meta) {
   info.agent_steps = field<std::int64_t>(meta, "agent_steps", malformed);
   info.elapsed = field<double>(meta, "elapsed", malformed);
   info.observation_size = field<int>(meta, "observation_size", malformed);
-  info.settings = field<nlohmann::json>(meta, "settings", malformed);
+  info.settings = with_settings_added_since(field<nlohmann::json>(meta, "settings", malformed));
   // A checkpoint holds every setting, so one without learn.base predates residual control:
   // its policy acts alone, whatever today's default.
   if (info.settings.is_object() && info.settings.contains("learn") && info.settings["learn"].is_object() &&

@@ -122,6 +122,21 @@ RunSettings run_settings_from_json(const nlohmann::json& j) {
   return s;
 }
 
+nlohmann::json with_settings_added_since(nlohmann::json j) {
+  struct Added {
+    const char* section;
+    const char* key;
+    double before;
+  };
+  static constexpr Added kAdded[] = {{"reward", "c_b", 0.0}};
+  for (const Added& a : kAdded) {
+    if (j.is_object() && j.contains(a.section) && j[a.section].is_object() && !j[a.section].contains(a.key)) {
+      j[a.section][a.key] = a.before;
+    }
+  }
+  return j;
+}
+
 RunSettings load_run_settings(const std::string& path, const std::vector<std::string>& overrides,
                               const std::function<void(RunSettings&)>& edit) {
   nlohmann::json j = run_settings_to_json(RunSettings{});

@@ -106,6 +106,10 @@ void validate(const LearnSettings& s);
 /// {"world": ..., ..., "learn": {...}}: the environment's sections plus "learn".
 nlohmann::json run_settings_to_json(const RunSettings& s);
 RunSettings run_settings_from_json(const nlohmann::json& j);
+/// A run's stored settings `j` with each setting added since it was stored given the value
+/// that reproduces that run (reward.c_b: 0, the behaviour before it existed), not today's
+/// default, so an old checkpoint still says how it was trained.
+nlohmann::json with_settings_added_since(nlohmann::json j);
 /// Defaults, then an optional file, then section.key=value overrides, then `edit` (a
 /// command's own typed flags); validated.
 RunSettings load_run_settings(const std::string& path, const std::vector<std::string>& overrides,
