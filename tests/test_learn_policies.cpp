@@ -59,6 +59,31 @@ INSTANTIATE_TEST_SUITE_P(Tasks, ShippedPolicy,
                            return name;
                          });
 
+// The shipped generalist (docs/results.md, the fourth runs' seed 1): trained on random pairs
+// of 8 to 32 modules, it builds a held-out pair of 30 and a named task of 12 it never saw.
+// Its MC on these 5 episodes when it was shipped: 100 and 97.3.
+TEST(ShippedGeneralist, BuildsShapesItNeverSawAtAnyN) {
+  const std::string dir = std::string(FFR_SOURCE_DIR) + "/data/policies/generalist";
+  const std::string holdout = std::string(FFR_SOURCE_DIR) + "/data/tasks/holdout/";
+  EnvSettings s;
+  PolicyController policy(dir, true, observation_size(s.observation));
+  EXPECT_EQ(policy.settings().env.task.name, "random");
+  EXPECT_EQ(policy.settings().env.task.modules, 8);
+  EXPECT_EQ(policy.settings().env.task.modules_max, 32);
+  EXPECT_EQ(policy.info().modules, 32);
+  EnvSettings pair = s, named = s;
+  pair.task.name = "custom";
+  pair.task.start = holdout + "45-start.json";
+  pair.task.target = holdout + "45-target.json";
+  named.task.name = "r2a";
+  named.task.modules = 12;
+  for (const auto& [env, floor] : {std::pair{pair, 99.0}, std::pair{named, 95.0}}) {
+    auto task = std::make_shared<const Task>(make_task(env.task, env.world.radius));
+    const RolloutResult r = run_rollout(task, env, policy, {.episodes = 5, .seed = 11, .record = false}, false);
+    EXPECT_GE(r.summary.congruence.mean, floor) << task->name;
+  }
+}
+
 TEST(Policy, TrainedOnAShapeFileTaskLoadsWhateverTaskModulesSays) {
   // task.modules is only the size of built-in shapes; these files have 12 modules each, so
   // APPO's 12 personal alphas must be sized from the task, not from the setting.
