@@ -3,6 +3,7 @@
 // to the module that caused a conflict, in the step it caused it.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <utility>
 #include <vector>
 
@@ -181,6 +182,9 @@ TEST(Consequences, NewSettingsAreValidated) {
   EXPECT_THROW(validate(s), Error);
   s = EnvSettings{};
   s.reward.c_b = -1.0;
+  EXPECT_THROW(validate(s), Error);
+  s = EnvSettings{};
+  s.reward.c_a = std::nan("");
   EXPECT_THROW(validate(s), Error);
 }
 

@@ -257,6 +257,42 @@ TEST(AverageTime, GreedyEpisodeMatchesRecordedFrames) {
   }
 }
 
+TEST(AwayCost, ChargesExactlyTheModulesNotCompleteAfterEachStep) {
+  // The same greedy episode twice: rewards do not move anything, so the two differ only by
+  // c_a on the modules that are not complete (SPEC §6) after the step.
+  EnvSettings s;
+  s.task.name = "r2t";
+  s.episode.termination = TerminationMode::global;
+  EnvSettings charged = s;
+  charged.reward.c_a = 0.05;
+  auto task = std::make_shared<Task>(make_task(s.task, s.world.radius));
+  Env free_env(task, s), paid_env(task, charged);
+  free_env.reset(11);
+  paid_env.reset(11);
+  GreedyController greedy;
+  greedy.begin_episode(free_env, 11);
+  std::vector<float> actions(3 * free_env.size());
+  int first_step_charged = -1, last_step_charged = -1;
+  while (!free_env.done()) {
+    greedy.act(free_env, actions);
+    free_env.step(actions);
+    paid_env.step(actions);
+    int late = 0;
+    for (int i = 0; i < free_env.size(); ++i) {
+      const double cost = free_env.rewards()[i] - paid_env.rewards()[i];
+      ASSERT_TRUE(std::abs(cost) < 1e-6 || std::abs(cost - 0.05) < 1e-6) << "module " << i << ": " << cost;
+      late += cost > 0.025;
+    }
+    EXPECT_EQ(late, free_env.size() - free_env.metrics().completed) << "step " << free_env.step_count();
+    if (late > 0) {
+      if (first_step_charged < 0) first_step_charged = free_env.step_count();
+      last_step_charged = free_env.step_count();
+    }
+  }
+  EXPECT_EQ(first_step_charged, 1);
+  EXPECT_EQ(last_step_charged, free_env.step_count() - 1) << "the episode ends when every module is complete";
+}
+
 TEST(MeanSem, HandValues) {
   const std::vector<double> four{1, 2, 3, 4};
   const MeanSem a = mean_sem(four);

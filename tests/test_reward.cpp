@@ -125,7 +125,7 @@ TEST(WriteRewards, MatchesHandComputation) {
   s.c_t = 0.1;
   std::vector<float> r(3), mf(3);
   const double global =
-      write_rewards(initial, after, target, initial, before, now, goals, neighbours(now, 3.0), 0, 0, {}, s, r, mf);
+      write_rewards(initial, after, target, initial, before, now, goals, neighbours(now, 3.0), {}, s, r, mf);
 
   // Module 0: mismatch 1 -> 0, denominator 1: top = 1. geo = 1 (moved 1 towards x = 2).
   const double r0 = 2.0 * 1.0 + 0.5 * 1.0 - 0.1;
@@ -159,14 +159,14 @@ TEST(WriteRewards, MeanFieldIsZeroWithoutNeighbours) {
   const std::vector<Vec2> goals{{5.0, 0.0}, {20.0, 0.0}};
   RewardSettings s;  // defaults: c_p = 1, c_q = 1, c_t = 0.01
   std::vector<float> r(2), mf(2, 99.0f);
-  const double global = write_rewards(none, none, none, none, before, now, goals, neighbours(now, 3.0), 0, 0, {}, s, r, mf);
+  const double global = write_rewards(none, none, none, none, before, now, goals, neighbours(now, 3.0), {}, s, r, mf);
   EXPECT_FLOAT_EQ(r[0], 0.5f - 0.01f);
   EXPECT_FLOAT_EQ(r[1], -0.01f);
   EXPECT_EQ(mf[0], 0.0f);
   EXPECT_EQ(mf[1], 0.0f);
   EXPECT_NEAR(global, (0.49 - 0.01) / 2.0, 1e-12);
   // With a larger sensing radius they see each other.
-  write_rewards(none, none, none, none, before, now, goals, neighbours(now, 10.0), 0, 0, {}, s, r, mf);
+  write_rewards(none, none, none, none, before, now, goals, neighbours(now, 10.0), {}, s, r, mf);
   EXPECT_FLOAT_EQ(mf[0], -0.01f);
   EXPECT_FLOAT_EQ(mf[1], 0.49f);
 }
@@ -180,7 +180,7 @@ TEST(WriteRewards, AltruismFromWrittenRewards) {
   RewardSettings s;
   s.c_t = 0.0;
   std::vector<float> r(2), mf(2);
-  write_rewards(none, none, none, none, before, now, goals, neighbours(now, 3.0), 0, 0, {}, s, r, mf);
+  write_rewards(none, none, none, none, before, now, goals, neighbours(now, 3.0), {}, s, r, mf);
   EXPECT_NEAR(r[0], 0.2, 1e-6);
   EXPECT_NEAR(r[1], 0.0, 1e-6);
   EXPECT_NEAR(altruism_reward(r[1], mf[1], 0.5), 0.1, 1e-6);
@@ -188,13 +188,13 @@ TEST(WriteRewards, AltruismFromWrittenRewards) {
 }
 
 /// The rewards of three modules at rest 1 apart, with no link, under `s` (c_t = 0).
-std::vector<float> rewards_at_rest(RewardSettings s, ModuleMask causes, ModuleMask holders,
-                                   std::span<const double> strain, std::vector<float>* mean_field = nullptr) {
+std::vector<float> rewards_at_rest(RewardSettings s, const StepCharges& charges,
+                                   std::vector<float>* mean_field = nullptr) {
   const LinkGraph none(3);
   const std::vector<Vec2> at{{0.0, 0.0}, {1.0, 0.0}, {2.0, 0.0}};
   s.c_t = 0.0;
   std::vector<float> r(3), mf(3);
-  write_rewards(none, none, none, none, at, at, at, neighbours(at, 1.5), causes, holders, strain, s, r, mf);
+  write_rewards(none, none, none, none, at, at, at, neighbours(at, 1.5), charges, s, r, mf);
   if (mean_field != nullptr) *mean_field = mf;
   return r;
 }
@@ -203,14 +203,29 @@ TEST(WriteRewards, ConflictCostGoesToTheCauseAndBreakCostToTheHolder) {
   RewardSettings s;
   s.c_c = 3.0;
   s.c_b = 0.5;
-  std::vector<float> r = rewards_at_rest(s, module_bit(2), module_bit(1) | module_bit(2), {});
+  std::vector<float> r = rewards_at_rest(s, {.conflict_causes = module_bit(2), .break_holders = module_bit(1) | module_bit(2), .latch_strain = {}});
   EXPECT_EQ(r[0], 0.0f);
   EXPECT_FLOAT_EQ(r[1], -0.5f) << "a latch onto 1 was pulled apart";
   EXPECT_FLOAT_EQ(r[2], -3.5f) << "caused a conflict, and held a latch that gave way";
   s.c_b = 0.0;
-  r = rewards_at_rest(s, module_bit(2), module_bit(1) | module_bit(2), {});
+  r = rewards_at_rest(s, {.conflict_causes = module_bit(2), .break_holders = module_bit(1) | module_bit(2), .latch_strain = {}});
   EXPECT_EQ(r[1], 0.0f) << "off at 0";
   EXPECT_FLOAT_EQ(r[2], -3.0f);
+}
+
+TEST(WriteRewards, AwayCostGoesToEveryModuleNotYetComplete) {
+  RewardSettings s;
+  s.c_c = 3.0;
+  const StepCharges charges{.conflict_causes = module_bit(2), .away = module_bit(0) | module_bit(2), .latch_strain = {}};
+  std::vector<float> mf;
+  std::vector<float> r = rewards_at_rest(s, charges, &mf);
+  EXPECT_EQ(r[0], 0.0f) << "off by default";
+  s.c_a = 0.05;
+  r = rewards_at_rest(s, charges, &mf);
+  EXPECT_FLOAT_EQ(r[0], -0.05f);
+  EXPECT_EQ(r[1], 0.0f) << "complete: not charged";
+  EXPECT_FLOAT_EQ(r[2], -3.05f) << "late, and caused a conflict";
+  EXPECT_FLOAT_EQ(mf[1], (-0.05f - 3.05f) / 2) << "the mean field carries it to the neighbours";
 }
 
 TEST(StrainCost, RampsFromTheOnsetToTheBreak) {
@@ -233,12 +248,12 @@ TEST(WriteRewards, StrainIsChargedToTheStrainedModuleOnly) {
   s.strain_onset = 0.5;
   const std::vector<double> strain{0.0, 0.8, 1.2};
   std::vector<float> mf;
-  std::vector<float> r = rewards_at_rest(s, 0, 0, strain, &mf);
+  std::vector<float> r = rewards_at_rest(s, {.latch_strain = strain}, &mf);
   EXPECT_EQ(r[0], 0.0f);
   EXPECT_FLOAT_EQ(r[1], -0.6f);  // (0.8 - 0.5) / 0.5
   EXPECT_FLOAT_EQ(r[2], -1.0f);
   EXPECT_FLOAT_EQ(mf[0], -0.6f) << "the mean field carries it to the neighbours";
-  r = rewards_at_rest(s, 0, 0, {});
+  r = rewards_at_rest(s, {});
   EXPECT_EQ(r[2], 0.0f) << "no strain given: latches cannot break";
 }
 

@@ -16,5 +16,7 @@ using ModuleMask = std::uint64_t;
 
 inline constexpr ModuleMask module_bit(int i) { return ModuleMask{1} << i; }
 inline int mask_count(ModuleMask m) { return std::popcount(m); }
+/// The set of modules 0 .. n-1.
+inline constexpr ModuleMask first_modules(int n) { return n == kMaxModules ? ~ModuleMask{0} : module_bit(n) - 1; }
 
 }  // namespace ffr

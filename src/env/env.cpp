@@ -169,13 +169,14 @@ void Env::step(std::span<const float> actions) {
   }
 
   sense();
-  global_reward_ = write_rewards(links_before, links(), task_->target_links, initial_links_, previous_positions_,
-                                 positions_, task_->goal, neighbours_, step_causes_, step_break_holders_,
-                                 faults.latch_break_force > 0 ? std::span<const double>(latch_strain_)
-                                                              : std::span<const double>(),
-                                 settings_.reward, out_.rewards, out_.mean_field_rewards);
   const ModuleMask complete = complete_modules(positions_, links(), *task_, settings_.episode.tau);
   completion_.update(step_, complete);
+  StepCharges charges{.conflict_causes = step_causes_, .break_holders = step_break_holders_,
+                      .away = ~complete & first_modules(n), .latch_strain = {}};
+  if (faults.latch_break_force > 0) charges.latch_strain = latch_strain_;
+  global_reward_ = write_rewards(links_before, links(), task_->target_links, initial_links_, previous_positions_,
+                                 positions_, task_->goal, neighbours_, charges, settings_.reward, out_.rewards,
+                                 out_.mean_field_rewards);
 
   switch (termination_mode_) {
     case TerminationMode::distributed:

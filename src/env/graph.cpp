@@ -37,8 +37,7 @@ bool LinkGraph::connects(ModuleMask set, ModuleMask within) const {
 
 bool LinkGraph::connected() const {
   if (size_ == 0) return true;
-  const ModuleMask all = size_ == 64 ? ~ModuleMask{0} : module_bit(size_) - 1;
-  return connects(all, all);
+  return connects(first_modules(size_), first_modules(size_));
 }
 
 double jaccard(const LinkGraph& a, const LinkGraph& b) {

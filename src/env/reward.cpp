@@ -42,17 +42,18 @@ double write_rewards(const LinkGraph& links_before, const LinkGraph& links_after
                      const LinkGraph& target, const LinkGraph& initial,
                      std::span<const Vec2> positions_before, std::span<const Vec2> positions_after,
                      std::span<const Vec2> goals, std::span<const ModuleMask> neighbours,
-                     ModuleMask conflict_causes, ModuleMask break_holders, std::span<const double> latch_strain,
-                     const RewardSettings& settings, std::span<float> rewards, std::span<float> mean_field_rewards) {
+                     const StepCharges& charges, const RewardSettings& settings, std::span<float> rewards,
+                     std::span<float> mean_field_rewards) {
   const int n = static_cast<int>(goals.size());
-  const bool strained = settings.c_s > 0 && !latch_strain.empty();
+  const bool strained = settings.c_s > 0 && !charges.latch_strain.empty();
+  const auto charged = [](ModuleMask who, int i, double cost) { return (who & module_bit(i)) ? cost : 0.0; };
   double total = 0;
   for (int i = 0; i < n; ++i) {
     const double r = settings.c_p * topological_reward(links_before, links_after, target, initial, i) +
                      settings.c_q * geometric_reward(positions_before[i], positions_after[i], goals[i]) -
-                     settings.c_t - ((conflict_causes & module_bit(i)) ? settings.c_c : 0.0) -
-                     ((break_holders & module_bit(i)) ? settings.c_b : 0.0) -
-                     (strained ? strain_cost(latch_strain[i], settings) : 0.0);
+                     settings.c_t - charged(charges.conflict_causes, i, settings.c_c) -
+                     charged(charges.break_holders, i, settings.c_b) - charged(charges.away, i, settings.c_a) -
+                     (strained ? strain_cost(charges.latch_strain[i], settings) : 0.0);
     rewards[i] = static_cast<float>(r);
     total += r;
   }

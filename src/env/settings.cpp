@@ -52,6 +52,7 @@ struct EnvSettingsFields {
     visit("reward", "c_s", s.reward.c_s);
     visit("reward", "strain_onset", s.reward.strain_onset);
     visit("reward", "c_b", s.reward.c_b);
+    visit("reward", "c_a", s.reward.c_a);
     visit("conflicts", "collision_speed", s.conflicts.collision_speed);
     visit("episode", "t_max", s.episode.t_max);
     visit("episode", "termination", s.episode.termination);
@@ -112,7 +113,7 @@ void validate(const EnvSettings& s) {
     require_setting(std::isfinite(value), key, "must be finite", value);
   }
   for (const auto& [key, value] : {std::pair{"reward.c_c", s.reward.c_c}, std::pair{"reward.c_s", s.reward.c_s},
-                                   std::pair{"reward.c_b", s.reward.c_b}}) {
+                                   std::pair{"reward.c_b", s.reward.c_b}, std::pair{"reward.c_a", s.reward.c_a}}) {
     require_setting(value >= 0 && std::isfinite(value), key, "must be finite and >= 0 (0 = off)", value);
   }
   require_setting(s.reward.strain_onset >= 0 && s.reward.strain_onset < 1, "reward.strain_onset", "must be in [0, 1)",

@@ -101,6 +101,10 @@ struct RewardSettings {
   /// only. 0 = off; 1 is the controller study's recipe (docs/results.md, round 4), and the
   /// presets of data/configs/ keep it off.
   double c_b = 1.0;
+  /// Away cost c_a (ffr's shaping, not in SPEC): R_i - c_a in every step after which module i
+  /// is not complete (SPEC §6: within tau of its goal, with its target links). c_t charges
+  /// every module alike; c_a charges lateness to the module that is late. 0 = off.
+  double c_a = 0.0;
 };
 
 /// Conflict detection (SPEC §5).

@@ -25,7 +25,7 @@ ModuleMask cycle_virtual_roots(std::span<const int> parents) {
 
 void DistributedTermination::reset(int modules) {
   modules_ = modules;
-  all_ = modules == kMaxModules ? ~ModuleMask{0} : module_bit(modules) - 1;
+  all_ = first_modules(modules);
   terminated_ = omega_ = virtual_roots_ = omega2_inbox_ = 0;
   omega_inbox_.fill(0);
 }
