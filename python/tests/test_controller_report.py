@@ -37,6 +37,21 @@ def test_the_tuning_score_counts_targets_and_averages_cr(tmp_path):
     assert out.stdout.splitlines()[2].endswith("| 4 of 6 | 5.00 |"), "r2a misses MC and CR"
 
 
+def test_the_difference_of_two_tables_in_episode_and_seed_sems(tmp_path):
+    first = tmp_path / "first.csv"
+    first.write_text(HEADER + "r2t,appo,99,0.3,1.00,0.01,6.0,0.3,100,5,0.2,,,,0.3,0.4\n" + GREEDY)
+    # CR +2.0: episode SEMs 0.3 and 0.4 combine to 0.5 (+4.0), seed SEMs 0.4 and 0.3 to 0.5.
+    # MC +1.0 over sqrt(0.3² + 0.4²) = 0.5 episodes (+2.0) and 0.3, 0.4 seeds; AT has no seed SEM.
+    second = tmp_path / "second.csv"
+    second.write_text(HEADER + "r2t,appo,100,0.4,0.90,0.02,8.0,0.4,100,5,0.2,,,,0.4,0.3\n" + GREEDY)
+    out = subprocess.run([sys.executable, SCRIPT, str(first), str(second), "--diff", "appo"], capture_output=True,
+                         text=True)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.splitlines()[2] == "| r2t | +1.0 (+2.0) [+2.0] | -0.10 (-4.5) | +2.0 (+4.0) [+4.0] |"
+    one = subprocess.run([sys.executable, SCRIPT, str(first), "--diff", "appo"], capture_output=True, text=True)
+    assert one.returncode != 0 and "--diff compares two tables, got 1" in one.stderr
+
+
 def test_a_table_without_greedy_is_named(tmp_path):
     out = run(tmp_path, ["r2t,appo,100,0,0.9,0,2,1,20,1,0.1,,,,,\n"], "--modules", "12")
     assert out.returncode != 0 and "no greedy row for r2t" in out.stderr
