@@ -172,6 +172,8 @@ TEST(LearnSettings, AStoredRunWithoutASettingAddedSinceReadsAsItRan) {
   EXPECT_EQ(run_settings_from_json(old).env.reward.c_b, 1.0) << "a settings file without it gets the default";
   old["reward"]["c_b"] = 2.5;
   EXPECT_EQ(run_settings_from_json(with_settings_added_since(old)).env.reward.c_b, 2.5);
+  old["reward"].erase("c_a");
+  EXPECT_EQ(run_settings_from_json(with_settings_added_since(old)).env.reward.c_a, 0.0) << "nor reward.c_a";
   EXPECT_EQ(with_settings_added_since(nlohmann::json::array()), nlohmann::json::array()) << "left for the reader to refuse";
 }
 

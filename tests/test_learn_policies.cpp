@@ -21,7 +21,8 @@ struct Shipped {
   const char* task;
   int modules;
   double congruence_floor;  ///< a margin below the MC these 5 episodes gave when it was shipped
-  double break_cost;        ///< reward.c_b of its recipe: 1 from N = 20 up (docs/results.md, round 4)
+  double break_cost;        ///< reward.c_b of its recipe (docs/results.md: 0 at N = 12, 3 from N = 20 up since round 7)
+  double away_cost;         ///< reward.c_a of its recipe (0 at N = 12, 0.05 from N = 20 up since round 7)
 };
 
 class ShippedPolicy : public ::testing::TestWithParam<Shipped> {};
@@ -39,6 +40,7 @@ TEST_P(ShippedPolicy, LoadsAndReachesItsCongruence) {
   EXPECT_EQ(policy.settings().learn.algo, Algorithm::appo);
   EXPECT_EQ(policy.settings().learn.base, BaseController::greedy) << "the controller study's recipe";
   EXPECT_EQ(policy.settings().env.reward.c_b, shipped.break_cost);
+  EXPECT_EQ(policy.settings().env.reward.c_a, shipped.away_cost);
   auto task = std::make_shared<const Task>(make_task(s.task, s.world.radius));
   const RolloutResult r = run_rollout(task, s, policy, {.episodes = 5, .seed = 11, .record = false}, false);
   EXPECT_GE(r.summary.congruence.mean, shipped.congruence_floor);
@@ -47,12 +49,12 @@ TEST_P(ShippedPolicy, LoadsAndReachesItsCongruence) {
 // The seed-1 APPO runs of the controller study (docs/results.md); every one gave MC 100 on
 // these 5 episodes when it was shipped.
 INSTANTIATE_TEST_SUITE_P(Tasks, ShippedPolicy,
-                         ::testing::Values(Shipped{"appo-r2t", "r2t", 12, 99.0, 0.0},
-                                           Shipped{"appo-r2a", "r2a", 12, 99.0, 0.0},
-                                           Shipped{"appo-r2phi", "r2phi", 12, 99.0, 0.0},
-                                           Shipped{"appo-r2t-n20", "r2t", 20, 99.0, 1.0},
-                                           Shipped{"appo-r2a-n20", "r2a", 20, 99.0, 1.0},
-                                           Shipped{"appo-r2phi-n20", "r2phi", 20, 99.0, 1.0}),
+                         ::testing::Values(Shipped{"appo-r2t", "r2t", 12, 99.0, 0.0, 0.0},
+                                           Shipped{"appo-r2a", "r2a", 12, 99.0, 0.0, 0.0},
+                                           Shipped{"appo-r2phi", "r2phi", 12, 99.0, 0.0, 0.0},
+                                           Shipped{"appo-r2t-n20", "r2t", 20, 99.0, 3.0, 0.05},
+                                           Shipped{"appo-r2a-n20", "r2a", 20, 99.0, 3.0, 0.05},
+                                           Shipped{"appo-r2phi-n20", "r2phi", 20, 99.0, 3.0, 0.05}),
                          [](const ::testing::TestParamInfo<Shipped>& param) {
                            std::string name = param.param.folder;
                            std::replace(name.begin(), name.end(), '-', '_');

@@ -128,7 +128,7 @@ nlohmann::json with_settings_added_since(nlohmann::json j) {
     const char* key;
     double before;
   };
-  static constexpr Added kAdded[] = {{"reward", "c_b", 0.0}};
+  static constexpr Added kAdded[] = {{"reward", "c_b", 0.0}, {"reward", "c_a", 0.0}};
   for (const Added& a : kAdded) {
     if (j.is_object() && j.contains(a.section) && j[a.section].is_object() && !j[a.section].contains(a.key)) {
       j[a.section][a.key] = a.before;

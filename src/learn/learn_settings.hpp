@@ -107,7 +107,7 @@ void validate(const LearnSettings& s);
 nlohmann::json run_settings_to_json(const RunSettings& s);
 RunSettings run_settings_from_json(const nlohmann::json& j);
 /// A run's stored settings `j` with each setting added since it was stored given the value
-/// that reproduces that run (reward.c_b: 0, the behaviour before it existed), not today's
+/// that reproduces that run (reward.c_b and c_a: 0, the behaviour before they existed), not today's
 /// default, so an old checkpoint still says how it was trained.
 nlohmann::json with_settings_added_since(nlohmann::json j);
 /// Defaults, then an optional file, then section.key=value overrides, then `edit` (a
