@@ -11,7 +11,7 @@
 #   scripts/vs_torch.sh [CSV]        (default CSV: docs/data/vs_torch.csv)
 #   MODULES="6 12" SEEDS="1 2 3" STEPS=2000000 CORE=0 TASK=r2t scripts/vs_torch.sh
 #
-# Both learn without a conflict cost (reward.c_c = 0) and without a base controller, as the
+# Both learn without the recipe's costs (reward.c_c, c_b and c_a = 0) and without a base controller, as the
 # script does: 16 worlds, a batch of 16 worlds x 300 steps (T_max) per iteration,
 # minibatches of 2048, 4 epochs, two tanh layers of 64 for the actor and the critic.
 # The runs go to runs/vs_torch/ and are made again every time.
@@ -41,7 +41,7 @@ for n in $modules; do
     run="runs/vs_torch/ffr-n$n-s$seed"
     start=$EPOCHREALTIME
     taskset -c "$core" "$ffr" train --algo ippo1 --base none --task "$task" --modules "$n" --seed "$seed" \
-      --steps "$steps" --set reward.c_c=0 --set learn.worlds=16 --set learn.env_threads=1 \
+      --steps "$steps" --set reward.c_c=0 --set reward.c_b=0 --set reward.c_a=0 --set learn.worlds=16 --set learn.env_threads=1 \
       --set learn.torch_threads=1 --set learn.minibatch=2048 --set learn.epochs=4 --set learn.hidden=64 \
       --set learn.layers=2 --out "$run" --overwrite >/dev/null
     ffr_seconds=$(awk "BEGIN { print $EPOCHREALTIME - $start }")

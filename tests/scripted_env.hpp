@@ -14,6 +14,7 @@ inline EnvSettings scripted_settings(int modules) {
   s.episode.t_max = 1000;
   s.reward.c_c = 0;  // rewards as equation (1) gives them; a test of a cost sets its own
   s.reward.c_b = 0;
+  s.reward.c_a = 0;
   return s;
 }
 

@@ -313,8 +313,9 @@ TEST(BatchEnv, FinalStepRewardsSurviveTheAutoReset) {
   const int n = batch.modules();
   EXPECT_TRUE(same_bits(batch.rewards().subspan(n, n), single.rewards()));
   EXPECT_TRUE(same_bits(batch.mean_field_rewards().subspan(n, n), single.mean_field_rewards()));
-  // Idle modules barely move: each reward is about -c_t.
-  for (int i = 0; i < batch.agents(); ++i) EXPECT_NEAR(batch.rewards()[i], -0.01f, 2e-3f) << i;
+  // Idle modules barely move, and none is in place: each reward is about -c_t - c_a.
+  const double idle_reward = -(s.reward.c_t + s.reward.c_a);
+  for (int i = 0; i < batch.agents(); ++i) EXPECT_NEAR(batch.rewards()[i], idle_reward, 2e-3) << i;
   // The worlds themselves restarted.
   EXPECT_EQ(batch.env(0).step_count(), 0);
   EXPECT_EQ(batch.final_metrics(0).steps, 5);

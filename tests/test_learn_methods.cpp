@@ -164,12 +164,13 @@ TEST(Methods, GradientClippingIsPerNetworkSoCriticsDoNotShrinkTheActorsStep) {
 
 TEST(LearnSettings, AStoredRunWithoutASettingAddedSinceReadsAsItRan) {
   // Runs stored before reward.c_b existed trained without it: they read back 0, not today's
-  // default of 1, while a stored value, and a user's settings file, keep theirs.
+  // default of 3, while a stored value, and a user's settings file, keep theirs.
   nlohmann::json old = run_settings_to_json(RunSettings{});
-  ASSERT_EQ(old["reward"]["c_b"], 1.0) << "the default this test is about";
+  ASSERT_EQ(old["reward"]["c_b"], 3.0) << "the default this test is about";
+  ASSERT_EQ(old["reward"]["c_a"], 0.05);
   old["reward"].erase("c_b");
   EXPECT_EQ(run_settings_from_json(with_settings_added_since(old)).env.reward.c_b, 0.0);
-  EXPECT_EQ(run_settings_from_json(old).env.reward.c_b, 1.0) << "a settings file without it gets the default";
+  EXPECT_EQ(run_settings_from_json(old).env.reward.c_b, 3.0) << "a settings file without it gets the default";
   old["reward"]["c_b"] = 2.5;
   EXPECT_EQ(run_settings_from_json(with_settings_added_since(old)).env.reward.c_b, 2.5);
   old["reward"].erase("c_a");

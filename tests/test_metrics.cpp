@@ -263,6 +263,7 @@ TEST(AwayCost, ChargesExactlyTheModulesNotCompleteAfterEachStep) {
   EnvSettings s;
   s.task.name = "r2t";
   s.episode.termination = TerminationMode::global;
+  s.reward.c_a = 0;
   EnvSettings charged = s;
   charged.reward.c_a = 0.05;
   auto task = std::make_shared<Task>(make_task(s.task, s.world.radius));

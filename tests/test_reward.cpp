@@ -216,10 +216,11 @@ TEST(WriteRewards, ConflictCostGoesToTheCauseAndBreakCostToTheHolder) {
 TEST(WriteRewards, AwayCostGoesToEveryModuleNotYetComplete) {
   RewardSettings s;
   s.c_c = 3.0;
+  s.c_a = 0.0;
   const StepCharges charges{.conflict_causes = module_bit(2), .away = module_bit(0) | module_bit(2), .latch_strain = {}};
   std::vector<float> mf;
   std::vector<float> r = rewards_at_rest(s, charges, &mf);
-  EXPECT_EQ(r[0], 0.0f) << "off by default";
+  EXPECT_EQ(r[0], 0.0f) << "off at 0";
   s.c_a = 0.05;
   r = rewards_at_rest(s, charges, &mf);
   EXPECT_FLOAT_EQ(r[0], -0.05f);

@@ -35,7 +35,8 @@ def parse_args(argv=None):
     p.add_argument("--seed", type=int, default=1, help="seeds the worlds and the networks")
     p.add_argument("--conflict-cost", type=float, default=0.0,
                    help="reward.c_c; this PPO learns from scratch, where ffr's default cost (3, for residual "
-                        "control) makes the modules stay put")
+                        "control) makes the modules stay put. The recipe's other costs, reward.c_b and "
+                        "reward.c_a, are off here for the same reason")
     p.add_argument("--total-steps", type=int, default=3_000_000, help="budget in agent-steps")
     p.add_argument("--time-limit", type=float, default=180.0, help="stop after this many seconds")
     p.add_argument("--target-mc", type=float, default=80.0, help="stop once the training MC reaches it (0: never)")
@@ -87,7 +88,7 @@ def train(args):
     torch.manual_seed(args.seed)
     torch.set_num_threads(args.torch_threads)
     env = ffr.BatchEnv(args.task, worlds=args.worlds, modules=args.modules, threads=args.threads, seed=args.seed,
-                       overrides={"reward.c_c": args.conflict_cost})
+                       overrides={"reward.c_c": args.conflict_cost, "reward.c_b": 0.0, "reward.c_a": 0.0})
     W, N, T, O = env.worlds, env.modules, args.rollout_steps, env.observation_size
     agent = Agent(O, args.hidden, args.log_std_init)
     optimizer = torch.optim.Adam(agent.parameters(), lr=args.lr, eps=1e-5)

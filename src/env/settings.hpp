@@ -98,13 +98,14 @@ struct RewardSettings {
   /// (j is its parent) gave way under the modules' own pull in the step and split a
   /// component. SPEC §5 names the child the cause, charged c_c; the parent's side pulled
   /// too, and c_b gives it the same signal. A latch broken by a strike charges the striker
-  /// only. 0 = off; 1 is the controller study's recipe (docs/results.md, round 4), and the
+  /// only. 0 = off; 3 is the controller study's recipe (docs/results.md, round 7), and the
   /// presets of data/configs/ keep it off.
-  double c_b = 1.0;
+  double c_b = 3.0;
   /// Away cost c_a (ffr's shaping, not in SPEC): R_i - c_a in every step after which module i
   /// is not complete (SPEC §6: within tau of its goal, with its target links). c_t charges
-  /// every module alike; c_a charges lateness to the module that is late. 0 = off.
-  double c_a = 0.0;
+  /// every module alike; c_a charges lateness to the module that is late. 0 = off; 0.05 is
+  /// the controller study's recipe (docs/results.md, round 7), and the presets keep it off.
+  double c_a = 0.05;
 };
 
 /// Conflict detection (SPEC §5).
