@@ -21,8 +21,8 @@ struct Shipped {
   const char* task;
   int modules;
   double congruence_floor;  ///< a margin below the MC these 5 episodes gave when it was shipped
-  double break_cost;        ///< reward.c_b of its recipe (docs/results.md: 0 at N = 12, 3 from N = 20 up since round 7)
-  double away_cost;         ///< reward.c_a of its recipe (0 at N = 12, 0.05 from N = 20 up since round 7)
+  double break_cost;        ///< reward.c_b it was trained with (docs/results.md: rounds 4, 6 and 7)
+  double away_cost;         ///< reward.c_a it was trained with (rounds 6 and 7)
 };
 
 class ShippedPolicy : public ::testing::TestWithParam<Shipped> {};
@@ -47,14 +47,17 @@ TEST_P(ShippedPolicy, LoadsAndReachesItsCongruence) {
 }
 
 // The seed-1 APPO runs of the controller study (docs/results.md); every one gave MC 100 on
-// these 5 episodes when it was shipped.
+// these 5 episodes when it was shipped, but appo-r2phi-n32 (99.4).
 INSTANTIATE_TEST_SUITE_P(Tasks, ShippedPolicy,
                          ::testing::Values(Shipped{"appo-r2t", "r2t", 12, 99.0, 0.0, 0.0},
                                            Shipped{"appo-r2a", "r2a", 12, 99.0, 0.0, 0.0},
                                            Shipped{"appo-r2phi", "r2phi", 12, 99.0, 0.0, 0.0},
                                            Shipped{"appo-r2t-n20", "r2t", 20, 99.0, 3.0, 0.05},
                                            Shipped{"appo-r2a-n20", "r2a", 20, 99.0, 3.0, 0.05},
-                                           Shipped{"appo-r2phi-n20", "r2phi", 20, 99.0, 3.0, 0.05}),
+                                           Shipped{"appo-r2phi-n20", "r2phi", 20, 99.0, 3.0, 0.05},
+                                           Shipped{"appo-r2t-n32", "r2t", 32, 99.0, 1.0, 0.05},
+                                           Shipped{"appo-r2a-n32", "r2a", 32, 99.0, 1.0, 0.05},
+                                           Shipped{"appo-r2phi-n32", "r2phi", 32, 98.0, 1.0, 0.05}),
                          [](const ::testing::TestParamInfo<Shipped>& param) {
                            std::string name = param.param.folder;
                            std::replace(name.begin(), name.end(), '-', '_');
