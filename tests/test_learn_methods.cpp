@@ -163,8 +163,8 @@ TEST(Methods, GradientClippingIsPerNetworkSoCriticsDoNotShrinkTheActorsStep) {
 }
 
 TEST(LearnSettings, AStoredRunWithoutASettingAddedSinceReadsAsItRan) {
-  // Runs stored before reward.c_b existed trained without it: they read back 0, not today's
-  // default of 3, while a stored value, and a user's settings file, keep theirs.
+  // Runs stored before reward.c_b (or c_a) existed trained without it: they read back 0, not
+  // today's default, while a stored value, and a user's settings file, keep theirs.
   nlohmann::json old = run_settings_to_json(RunSettings{});
   ASSERT_EQ(old["reward"]["c_b"], 3.0) << "the default this test is about";
   ASSERT_EQ(old["reward"]["c_a"], 0.05);
