@@ -44,6 +44,9 @@ def per_seed(folder):
 
 
 def main(argv):
+    if len(argv) == 2 and argv[1] in ("-h", "--help"):
+        print(__doc__.strip())
+        return
     if len(argv) == 3 and argv[1] == "--per-seed":
         return per_seed(argv[2])
     if len(argv) not in (2, 4):

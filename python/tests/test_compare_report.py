@@ -65,3 +65,9 @@ def test_equal_figures_with_no_spread_do_not_differ(tmp_path):
                             "r2t,greedy,100,0,1,0,1,0.5,20,1,,,,,,\n"])
     assert out.returncode == 0, out.stderr
     assert out.stdout.splitlines()[2] == "| r2t | MC | 100.0 | 100.0 | +0.0 | +0.00 | +0.00 |"
+
+
+def test_help_prints_the_usage_and_succeeds():
+    out = subprocess.run([sys.executable, SCRIPT, "--help"], capture_output=True, text=True)
+    assert out.returncode == 0 and out.stderr == ""
+    assert "scripts/compare_report.py TABLE.csv [FIRST SECOND]" in out.stdout
