@@ -72,6 +72,17 @@ PlotSpec generalize_plot(const GeneralizeOptions& o, const GeneralizeResult& r, 
   return plot;
 }
 
+/// The episodes that `episodes_on(env)` gives on every environment of `set`, pooled.
+template <class EpisodesOn>
+std::vector<EpisodeMetrics> pooled_over(const TestSet& set, EpisodesOn episodes_on) {
+  std::vector<EpisodeMetrics> pooled;
+  for (const EnvSettings& env : set.envs) {
+    const std::vector<EpisodeMetrics> more = episodes_on(env);
+    pooled.insert(pooled.end(), more.begin(), more.end());
+  }
+  return pooled;
+}
+
 /// The policies' test episodes on every environment of `set`, pooled per policy and then
 /// over the policies; each policy's episodes of one environment are cached in
 /// <out>/evaluations/<policy folder>-<task>-n<modules>.json.
@@ -79,25 +90,18 @@ MetricsSummary evaluate_set(Experiment& ex, const std::vector<std::string>& poli
                             const TestEpisodes& test, const EpisodeVariant& variant) {
   std::vector<std::vector<EpisodeMetrics>> per_policy;
   for (const std::string& dir : policies) {
-    std::vector<EpisodeMetrics>& episodes = per_policy.emplace_back();
-    for (const EnvSettings& env : set.envs) {
+    per_policy.push_back(pooled_over(set, [&](const EnvSettings& env) {
       const Task task = make_task(env.task, env.world.radius);
       const std::string label = fs::path(dir).filename().string() + "-" + task.name + "-n" + std::to_string(task.size());
-      const std::vector<EpisodeMetrics> more = ex.evaluate_policy(dir, env, test, ex.evaluation_file(label), variant);
-      episodes.insert(episodes.end(), more.begin(), more.end());
-    }
+      return ex.evaluate_policy(dir, env, test, ex.evaluation_file(label), variant);
+    }));
   }
   return summarize_seeds(per_policy);
 }
 
 /// Greedy's test episodes on every environment of `set`, pooled.
 MetricsSummary greedy_on_set(Experiment& ex, const TestSet& set, const TestEpisodes& test) {
-  std::vector<EpisodeMetrics> episodes;
-  for (const EnvSettings& env : set.envs) {
-    const std::vector<EpisodeMetrics> more = ex.controller_episodes("greedy", env, test);
-    episodes.insert(episodes.end(), more.begin(), more.end());
-  }
-  return summarize(episodes, 1);
+  return summarize(pooled_over(set, [&](const EnvSettings& env) { return ex.controller_episodes("greedy", env, test); }), 1);
 }
 
 /// The training task's name and N as its policies' settings give them.
