@@ -5,6 +5,9 @@ Reads the episode records (episodes/*.json) that `ffr rollout --out DIR` or `ffr
 --out DIR` wrote, and prints one row per folder: the events of each kind (SPEC §5), and how
 many disintegrations fell in the first --early control steps, where a latch that gives way
 under the modules' first pull from rest shows. --csv writes the same rows to a file.
+--latches also lists, per folder, which latches (cause, other module) gave way in those
+steps, with the number of episodes in which each did: a latch that breaks in every episode
+is one the start shape and the controller break together.
 
     scripts/conflict_kinds.py runs/greedy-r2a-n20 runs/appo-r2a-n20 --early 2
 """
@@ -28,17 +31,23 @@ def count(folder, early):
                          "write them with ffr rollout --out or ffr eval --render --out")
     kinds = collections.Counter()
     early_breaks = 0
+    early_latches = collections.Counter()
     for path in paths:
         try:
             with open(path) as f:
                 events = json.load(f)["events"]
         except (OSError, ValueError, KeyError) as e:
             raise SystemExit(f"error: {path} is not an episode record: {e}")
+        broken = set()
         for event in events:
             kinds[event["kind"]] += 1
-            early_breaks += event["kind"] == "disintegration" and event["step"] <= early
-    return {"folder": folder, "episodes": len(paths), **{k: kinds[k] for k in KINDS},
-            f"disintegration_step_le_{early}": early_breaks}
+            if event["kind"] == "disintegration" and event["step"] <= early:
+                early_breaks += 1
+                broken.add((event["cause"], event.get("other")))
+        early_latches.update(broken)
+    row = {"folder": folder, "episodes": len(paths), **{k: kinds[k] for k in KINDS},
+           f"disintegration_step_le_{early}": early_breaks}
+    return row, early_latches
 
 
 def main(argv=None):
@@ -46,14 +55,22 @@ def main(argv=None):
     parser.add_argument("folders", nargs="+", help="folders holding episodes/*.json")
     parser.add_argument("--early", type=int, default=2, help="control steps that count as the start (default 2)")
     parser.add_argument("--csv", help="also write the rows to this CSV file")
+    parser.add_argument("--latches", action="store_true",
+                        help="also list the latches that gave way in the first --early steps")
     args = parser.parse_args(argv)
     if args.early < 1:
         parser.error("--early must be >= 1")
-    rows = [count(folder, args.early) for folder in args.folders]
+    counted = [count(folder, args.early) for folder in args.folders]
+    rows = [row for row, _ in counted]
     columns = list(rows[0])
     print(" | ".join(columns))
     for row in rows:
         print(" | ".join(str(row[c]) for c in columns))
+    if args.latches:
+        for row, latches in counted:
+            print(f"\n{row['folder']}: latches broken in steps <= {args.early} (cause -> other: episodes of {row['episodes']})")
+            for (cause, other), episodes in sorted(latches.items(), key=lambda item: (-item[1], item[0])):
+                print(f"{cause} -> {other}: {episodes}")
     if args.csv:
         write_csv(rows, args.csv)
     return 0

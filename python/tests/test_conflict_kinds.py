@@ -49,3 +49,18 @@ def test_refuses_folders_without_records_and_bad_files(tmp_path):
     assert out.returncode != 0 and "is not an episode record" in out.stderr
     out = run(str(tmp_path), "--early", "0")
     assert out.returncode != 0 and "--early" in out.stderr
+
+
+def test_latches_counts_the_episodes_in_which_each_latch_gave_way_early(tmp_path):
+    def broke(cause, other, step):
+        return {"kind": "disintegration", "step": step, "cause": cause, "other": other}
+    # 6 -> 7 breaks early in both episodes (twice in the first: counted once there);
+    # 18 -> 13 in one; 3 -> 4 only after the start window, so it is not listed.
+    record(tmp_path, "episode_000.json", [broke(6, 7, 1), broke(6, 7, 2), broke(18, 13, 1), broke(3, 4, 5)])
+    record(tmp_path, "episode_001.json", [broke(6, 7, 1), event("collision", 1)])
+    out = run(str(tmp_path), "--early", "2", "--latches")
+    assert out.returncode == 0, out.stderr
+    lines = out.stdout.splitlines()
+    assert lines[1].endswith("| 4")
+    assert lines[-3].endswith("latches broken in steps <= 2 (cause -> other: episodes of 2)")
+    assert lines[-2:] == ["6 -> 7: 2", "18 -> 13: 1"]
