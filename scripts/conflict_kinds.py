@@ -69,7 +69,9 @@ def main(argv=None):
     if args.latches:
         for row, latches in counted:
             print(f"\n{row['folder']}: latches broken in steps <= {args.early} (cause -> other: episodes of {row['episodes']})")
-            for (cause, other), episodes in sorted(latches.items(), key=lambda item: (-item[1], item[0])):
+            # A record without the other module (None) sorts first among its cause's latches.
+            order = sorted(latches.items(), key=lambda item: (-item[1], item[0][0], -1 if item[0][1] is None else item[0][1]))
+            for (cause, other), episodes in order:
                 print(f"{cause} -> {other}: {episodes}")
     if args.csv:
         write_csv(rows, args.csv)

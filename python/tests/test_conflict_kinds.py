@@ -64,3 +64,8 @@ def test_latches_counts_the_episodes_in_which_each_latch_gave_way_early(tmp_path
     assert lines[1].endswith("| 4")
     assert lines[-3].endswith("latches broken in steps <= 2 (cause -> other: episodes of 2)")
     assert lines[-2:] == ["6 -> 7: 2", "18 -> 13: 1"]
+    # A break recorded without the other module is listed too, not a sorting error.
+    record(tmp_path, "episode_002.json", [{"kind": "disintegration", "step": 1, "cause": 18}])
+    out = run(str(tmp_path), "--latches")
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.splitlines()[-3:] == ["6 -> 7: 2", "18 -> None: 1", "18 -> 13: 1"]
