@@ -74,6 +74,26 @@ TEST(GreedyLaw, LatchesOntoATouchingTargetParentAndLetsGoOnlyAsALeaf) {
   EXPECT_EQ(act(o)[2], 0.0f) << "on its target parent already: hold";
 }
 
+TEST(GreedyLaw, AModuleHoldingChildrenDrivesWithTheLoadedGain) {
+  deploy::GreedyParameters p;
+  p.loaded_gain = 0.4f;
+  auto o = observation(5.0f, 0.0f, -1.0f, 0.0f);  // the law's force is clipped to 1 (above)
+  std::vector<float> a(3);
+  deploy::greedy_action(o.data(), kSlots, p, a.data());
+  EXPECT_EQ(a[0], 1.0f) << "a module without children drives as the greedy law";
+  o[obs::kOwnSize + 5 * obs::kNeighbourSize + obs::kSlotIsChild] = 1.0f;
+  deploy::greedy_action(o.data(), kSlots, p, a.data());
+  EXPECT_FLOAT_EQ(a[0], 0.4f) << "the gain scales the clipped force, so the motor range holds";
+  o[obs::kGoal] = 0.0f;
+  o[obs::kGoal + 1] = 0.25f;
+  o[obs::kVelocity] = 0.1f;
+  o[obs::kVelocity + 1] = 0.2f;
+  deploy::greedy_action(o.data(), kSlots, p, a.data());
+  EXPECT_NEAR(a[0], 0.4 * -0.4 / 6.07, 1e-6);  // the hand values of NearTheGoal..., times 0.4
+  EXPECT_NEAR(a[1], 0.4 * 2.2 / 6.07, 1e-6);
+  EXPECT_EQ(a[2], 0.0f) << "the link is the law's";
+}
+
 TEST(GreedyLaw, TheResidualActionIsTheClippedSumWithTheCorrection) {
   const auto o = observation(2.0f, 0.0f, 0.0f, 0.0f);  // greedy: (6/6.07, 0, 0)
   const float correction[3] = {0.5f, -0.25f, 0.7f};
@@ -92,11 +112,13 @@ TEST(GreedyLaw, ParametersComeFromTheWorldSettings) {
   EXPECT_FLOAT_EQ(p.v_max, 0.8f);
   EXPECT_FLOAT_EQ(p.touch_distance, 1.1f);
   EXPECT_FLOAT_EQ(p.f_max, static_cast<float>(w.f_max));
+  EXPECT_EQ(p.loaded_gain, 1.0f) << "the greedy controller is the plain law";
+  EXPECT_FLOAT_EQ(greedy_parameters(w, 0.4).loaded_gain, 0.4f);
 }
 
 TEST(GreedyLaw, ActionMapWithoutABaseOnlyClips) {
   EnvSettings s;
-  const ActionMap none(BaseController::none, s), greedy(BaseController::greedy, s);
+  const ActionMap none(BaseController::none, 1.0, s), greedy(BaseController::greedy, 1.0, s);
   const auto o = observation(2.0f, 0.0f, 0.0f, 0.0f);
   const std::vector<float> out = {1.5f, -0.2f, -3.0f};
   std::vector<float> a(3), g(3);
@@ -106,6 +128,17 @@ TEST(GreedyLaw, ActionMapWithoutABaseOnlyClips) {
   EXPECT_EQ(g[0], 1.0f);
   EXPECT_FLOAT_EQ(g[1], -0.2f);
   EXPECT_EQ(g[2], -1.0f);
+}
+
+TEST(GreedyLaw, TheActionMapPassesTheLoadedGainToItsBase) {
+  EnvSettings s;
+  const ActionMap gentle(BaseController::greedy, 0.4, s);
+  auto o = observation(2.0f, 0.0f, 0.0f, 0.0f);
+  o[obs::kOwnSize + obs::kSlotIsChild] = 1.0f;
+  const std::vector<float> zero = {0.0f, 0.0f, 0.0f};
+  std::vector<float> a(3);
+  gentle.apply(o, zero, a);
+  EXPECT_FLOAT_EQ(a[0], 0.4f * static_cast<float>(6.0 / s.world.f_max));
 }
 
 TEST(GreedyLaw, TheGreedyControllerStillBuildsTheShapeWithFewConflicts) {

@@ -159,7 +159,8 @@ TEST(Deploy, AVersionOneFileWithoutABaseStillActs) {
   deploy::PolicyData data = export_policy(torch_policy, 0);
   data.base = 0;  // a network that acts alone, all that version 1 could hold
   const std::vector<unsigned char> current = deploy::serialize(data);
-  // Version 1 is version 2 without the base field after the eight sizes.
+  // Version 1 is today's format, for a policy without a base, less the base field after the
+  // eight sizes.
   constexpr std::size_t kBaseAt = 4 + 4 + 8 * 4;
   std::vector<unsigned char> old(current.begin(), current.begin() + kBaseAt);
   old.insert(old.end(), current.begin() + kBaseAt + 4, current.end() - 8);
@@ -177,6 +178,43 @@ TEST(Deploy, AVersionOneFileWithoutABaseStillActs) {
   old[old.size() / 2] ^= 0x40;  // a weight's bit: the version 1 checksum still guards it
   deploy::Policy p;
   EXPECT_EQ(p.load(old.data(), old.size()), deploy::Status::corrupt);
+}
+
+TEST(Deploy, TheLoadedGainRoundTripsAndAVersionTwoFileActsWithTheGreedyLawsOwn) {
+  PolicyController torch_policy(kShipped, true, 0);
+  deploy::PolicyData data = export_policy(torch_policy, 0);
+  ASSERT_EQ(data.base, 1u);
+  EXPECT_EQ(data.greedy.loaded_gain, 1.0f);
+  const std::vector<unsigned char> plain = deploy::serialize(data);
+  data.greedy.loaded_gain = 0.4f;
+  const std::vector<unsigned char> gentle = deploy::serialize(data);
+  deploy::PolicyData read;
+  ASSERT_EQ(deploy::parse(gentle.data(), gentle.size(), read), deploy::Status::ok);
+  EXPECT_EQ(read.greedy.loaded_gain, 0.4f);
+
+  // Version 2 is version 3 without the gain, the sixth greedy constant after the base field.
+  constexpr std::size_t kGainAt = 4 + 4 + 8 * 4 + 4 + 5 * 4;
+  std::vector<unsigned char> old(plain.begin(), plain.begin() + kGainAt);
+  old.insert(old.end(), plain.begin() + kGainAt + 4, plain.end() - 8);
+  old[4] = 2;
+  const std::uint64_t sum = deploy::detail::checksum(old.data(), old.size());
+  for (int b = 0; b < 8; ++b) old.push_back(static_cast<unsigned char>(sum >> (8 * b)));
+  ASSERT_EQ(deploy::parse(old.data(), old.size(), read), deploy::Status::ok);
+  EXPECT_EQ(read.greedy.loaded_gain, 1.0f);
+
+  const deploy::Policy now = loaded(plain), before = loaded(old), soft = loaded(gentle);
+  std::vector<float> observation(static_cast<std::size_t>(now.observation_size()), 0.0f), a(3), b(3), c(3);
+  observation[obs::kGoal] = 2.0f;
+  observation[obs::kOwnSize + obs::kSlotIsChild] = 1.0f;
+  now.act(observation.data(), a.data());
+  before.act(observation.data(), b.data());
+  soft.act(observation.data(), c.data());
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a[0], c[0]) << "a module holding a child drives more softly under gain 0.4";
+
+  data.greedy.loaded_gain = 0.0f;
+  const std::vector<unsigned char> stalled = deploy::serialize(data);
+  EXPECT_EQ(deploy::parse(stalled.data(), stalled.size(), read), deploy::Status::corrupt);
 }
 
 }  // namespace

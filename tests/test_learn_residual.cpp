@@ -6,13 +6,16 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <sstream>
 #include <vector>
 
 #include "core/error.hpp"
+#include "deploy/greedy_law.hpp"
 #include "deploy/policy_file.hpp"
+#include "env/base_controller.hpp"
 #include "env/controller.hpp"
 #include "env/env.hpp"
 #include "env/rollout.hpp"
@@ -224,6 +227,60 @@ TEST(Residual, ACheckpointWrittenBeforeResidualControlActsAlone) {
   PolicyController old(dir.string(), true, 0);
   EXPECT_EQ(old.settings().learn.base, BaseController::none) << "not today's default, " << name_of(LearnSettings{}.base);
   fs::remove_all(dir);
+}
+
+TEST(Residual, AnUntrainedPolicyOnAGentlerBaseActsAsTheLawWithThatGain) {
+  RunSettings s = tiny("appo", "greedy", 12);
+  s.learn.base_loaded_gain = 0.4;
+  const fs::path dir = untrained(s, "untrained_gentle");
+  PolicyController policy(dir.string(), true, 0);
+  EXPECT_EQ(policy.settings().learn.base_loaded_gain, 0.4) << "the gain is read back from the run";
+  deploy::Policy exported;
+  const std::vector<unsigned char> bytes = deploy::serialize(export_policy(policy, 0));
+  ASSERT_EQ(exported.load(bytes.data(), bytes.size()), deploy::Status::ok);
+
+  auto task = std::make_shared<const Task>(make_task(s.env.task, s.env.world.radius));
+  Env env(task, s.env);
+  const deploy::GreedyParameters gentle = greedy_parameters(s.env.world, 0.4), plain = greedy_parameters(s.env.world);
+  std::vector<float> actions(static_cast<std::size_t>(env.size()) * Env::kActionSize), law(Env::kActionSize),
+      greedy(Env::kActionSize), on_board(Env::kActionSize);
+  long differing = 0, softer = 0;
+  EpisodeHooks hooks;
+  hooks.before_step = [&](const Env& e, std::span<const float> chosen) {
+    const std::size_t o = static_cast<std::size_t>(e.observation_size());
+    for (int i = 0; i < e.size(); ++i) {
+      const float* observation = e.observations().data() + i * o;
+      deploy::greedy_action(observation, static_cast<std::size_t>(s.env.observation.neighbours), gentle, law.data());
+      deploy::greedy_action(observation, static_cast<std::size_t>(s.env.observation.neighbours), plain, greedy.data());
+      exported.act(observation, on_board.data());
+      for (int c = 0; c < Env::kActionSize; ++c) {
+        const std::size_t k = static_cast<std::size_t>(i) * Env::kActionSize + c;
+        differing += chosen[k] != law[c] || on_board[c] != law[c];
+        softer += std::abs(law[c]) < std::abs(greedy[c]);
+      }
+    }
+  };
+  run_episode(env, policy, 1, actions, hooks);
+  EXPECT_EQ(differing, 0);
+  EXPECT_GT(softer, 0) << "modules that hold children drive more softly than under the greedy law";
+  fs::remove_all(dir);
+}
+
+TEST(Residual, ALoadedGainOutsideItsRangeOrWithoutAGreedyBaseIsRefused) {
+  RunSettings s = tiny("appo", "greedy", 6);
+  for (const double gain : {0.0, -0.5, 1.5}) {
+    s.learn.base_loaded_gain = gain;
+    EXPECT_THROW(validate(s.learn), Error) << gain;
+  }
+  s.learn.base_loaded_gain = 0.4;
+  s.learn.base = BaseController::none;
+  try {
+    validate(s.learn);
+    ADD_FAILURE() << "a loaded gain without a base accepted";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("learn.base_loaded_gain"));
+    EXPECT_THAT(e.what(), HasSubstr("learn.base = greedy"));
+  }
 }
 
 TEST(Residual, UnknownBaseAndWarmStartOnAResidualAreRefused) {

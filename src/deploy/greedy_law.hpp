@@ -19,6 +19,10 @@ struct GreedyParameters {
   float linear_damping = 2.0f;   ///< ground friction as linear damping, 1/s
   float f_max = 6.07f;           ///< motor force cap
   float touch_distance = 1.05f;  ///< centre distance that counts as touching: 2r + c_tol
+  /// The drive of a module that holds children, as a fraction of the law's, in (0, 1]
+  /// (learn.base_loaded_gain; 1 is the greedy law itself). Below 1 such a module pulls its
+  /// subtree less hard against its own latch, which the first pull from rest breaks.
+  float loaded_gain = 1.0f;
 };
 
 /// 1/s: the desired speed falls linearly inside 1/kGreedyGain of the goal, so it stops there.
@@ -30,9 +34,15 @@ inline constexpr double kGreedyTracking = 4.0;
 /// `neighbours` slots: drive towards the goal with a speed profile that stops on it (feed-
 /// forward against the ground damping plus velocity feedback); latch, or switch, onto the
 /// target parent when touching it; a leaf latched to another module lets go (a leaf's
-/// release is no disintegration). Children are seen through the neighbour slots' flags.
+/// release is no disintegration). Children are seen through the neighbour slots' flags; a
+/// module that holds any drives with p.loaded_gain of the force.
 inline void greedy_action(const float* observation, std::size_t neighbours, const GreedyParameters& p,
                           float* action) {
+  bool has_children = false;
+  for (std::size_t s = 0; s < neighbours; ++s) {
+    has_children = has_children || observation[obs::kOwnSize + s * obs::kNeighbourSize + obs::kSlotIsChild] > 0.5f;
+  }
+  const double gain = has_children ? static_cast<double>(p.loaded_gain) : 1.0;
   const double gx = observation[obs::kGoal], gy = observation[obs::kGoal + 1];
   const double distance = std::sqrt(gx * gx + gy * gy);
   const double speed = distance > 1e-9 ? std::min(static_cast<double>(p.v_max), kGreedyGain * distance) / distance : 0.0;
@@ -40,7 +50,7 @@ inline void greedy_action(const float* observation, std::size_t neighbours, cons
   const double desired[2] = {gx * speed, gy * speed};
   for (int c = 0; c < 2; ++c) {
     const double force = p.mass * (p.linear_damping * desired[c] + kGreedyTracking * (desired[c] - velocity[c]));
-    action[c] = static_cast<float>(std::clamp(force / p.f_max, -1.0, 1.0));
+    action[c] = static_cast<float>(gain * std::clamp(force / p.f_max, -1.0, 1.0));
   }
 
   const bool latched = observation[obs::kLatched] > 0.5f;
@@ -48,10 +58,6 @@ inline void greedy_action(const float* observation, std::size_t neighbours, cons
   const double tx = observation[obs::kTargetParent], ty = observation[obs::kTargetParent + 1];
   const bool touches_target_parent = observation[obs::kTargetParentNear] > 0.5f &&
                                      std::sqrt(tx * tx + ty * ty) <= static_cast<double>(p.touch_distance);
-  bool has_children = false;
-  for (std::size_t s = 0; s < neighbours; ++s) {
-    has_children = has_children || observation[obs::kOwnSize + s * obs::kNeighbourSize + obs::kSlotIsChild] > 0.5f;
-  }
   float link = 0.0f;
   if (touches_target_parent && !parent_is_target) {
     link = 1.0f;

@@ -44,8 +44,9 @@ inline const char* describe(Status s) {
 }
 
 inline constexpr char kMagic[4] = {'F', 'F', 'R', 'P'};
-/// Version 2 added the base controller; version 1 files (no base) are still read.
-inline constexpr std::uint32_t kVersion = 2;
+/// Version 2 added the base controller, version 3 the greedy law's loaded gain; files of
+/// versions 1 (no base) and 2 (gain 1) are still read.
+inline constexpr std::uint32_t kVersion = 3;
 /// Sizes beyond these are refused as corrupt before anything is allocated.
 inline constexpr std::uint32_t kMaxWidth = 1u << 16;
 inline constexpr std::uint32_t kMaxLayers = 16;
@@ -123,7 +124,7 @@ struct Reader {
 }  // namespace detail
 
 /// The file's bytes for `data`: magic, version, the eight sizes, the base (and with the
-/// greedy base its five constants), the module count, the coordination values, each
+/// greedy base its six constants), the module count, the coordination values, each
 /// layer's weights and biases, then the checksum of all before.
 inline std::vector<unsigned char> serialize(const PolicyData& data) {
   std::vector<unsigned char> out(kMagic, kMagic + 4);
@@ -135,7 +136,7 @@ inline std::vector<unsigned char> serialize(const PolicyData& data) {
   detail::put_u32(out, data.base);
   if (data.base == 1) {
     detail::put_floats(out, {data.greedy.v_max, data.greedy.mass, data.greedy.linear_damping, data.greedy.f_max,
-                             data.greedy.touch_distance});
+                             data.greedy.touch_distance, data.greedy.loaded_gain});
   }
   detail::put_u32(out, static_cast<std::uint32_t>(data.coordination.size()));
   detail::put_floats(out, data.coordination);
@@ -154,7 +155,7 @@ inline Status parse(const unsigned char* bytes, std::size_t size, PolicyData& da
   if (size < 4 || std::memcmp(bytes, kMagic, 4) != 0) return Status::not_a_policy;
   detail::Reader in{bytes + 4, bytes + size};
   const std::uint32_t version = in.u32();
-  if (version != 1 && version != kVersion) return in.short_read ? Status::truncated : Status::unsupported_version;
+  if (version < 1 || version > kVersion) return in.short_read ? Status::truncated : Status::unsupported_version;
   std::uint32_t* sizes[] = {&data.observation_size, &data.own_size, &data.neighbour_size, &data.neighbours,
                             &data.coordination_index, &data.action_size, &data.hidden, &data.layers};
   for (std::uint32_t* s : sizes) *s = in.u32();
@@ -162,8 +163,9 @@ inline Status parse(const unsigned char* bytes, std::size_t size, PolicyData& da
   if (data.base > 1) return in.short_read ? Status::truncated : Status::corrupt;
   if (data.base == 1) {
     std::vector<float> constants;
-    if (!in.floats(constants, 5)) return Status::truncated;
-    data.greedy = {constants[0], constants[1], constants[2], constants[3], constants[4]};
+    if (!in.floats(constants, version >= 3 ? 6 : 5)) return Status::truncated;
+    data.greedy = {constants[0], constants[1], constants[2], constants[3], constants[4],
+                   version >= 3 ? constants[5] : 1.0f};
   }
   const std::uint32_t modules = in.u32();
   if (in.short_read) return Status::truncated;
@@ -173,7 +175,8 @@ inline Status parse(const unsigned char* bytes, std::size_t size, PolicyData& da
       data.layers > kMaxLayers || modules == 0 || modules > kMaxModules ||
       data.own_size + neighbour_part != data.observation_size || data.coordination_index >= data.own_size ||
       (data.base == 1 && (data.action_size != 3 || data.own_size != obs::kOwnSize ||
-                          data.neighbour_size != obs::kNeighbourSize || !(data.greedy.f_max > 0.0f)))) {
+                          data.neighbour_size != obs::kNeighbourSize || !(data.greedy.f_max > 0.0f) ||
+                          !(data.greedy.loaded_gain > 0.0f && data.greedy.loaded_gain <= 1.0f)))) {
     return Status::corrupt;
   }
   if (!in.floats(data.coordination, modules)) return Status::truncated;

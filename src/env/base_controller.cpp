@@ -7,14 +7,15 @@
 
 namespace ffr {
 
-deploy::GreedyParameters greedy_parameters(const WorldSettings& w) {
-  return {static_cast<float>(w.v_max), static_cast<float>(w.mass), static_cast<float>(w.linear_damping),
-          static_cast<float>(w.f_max), static_cast<float>(2.0 * w.radius + w.c_tol)};
+deploy::GreedyParameters greedy_parameters(const WorldSettings& w, double loaded_gain) {
+  return {static_cast<float>(w.v_max),       static_cast<float>(w.mass),
+          static_cast<float>(w.linear_damping), static_cast<float>(w.f_max),
+          static_cast<float>(2.0 * w.radius + w.c_tol), static_cast<float>(loaded_gain)};
 }
 
-ActionMap::ActionMap(BaseController base, const EnvSettings& settings)
+ActionMap::ActionMap(BaseController base, double loaded_gain, const EnvSettings& settings)
     : base_(base),
-      greedy_(greedy_parameters(settings.world)),
+      greedy_(greedy_parameters(settings.world, loaded_gain)),
       neighbours_(static_cast<std::size_t>(settings.observation.neighbours)),
       observation_size_(static_cast<std::size_t>(observation_size(settings.observation))) {}
 

@@ -16,15 +16,18 @@ struct EnumNames<BaseController> {
                                                                            {"greedy", BaseController::greedy}};
 };
 
-/// The greedy law's constants for these world settings.
-deploy::GreedyParameters greedy_parameters(const WorldSettings& world);
+/// The greedy law's constants for these world settings; `loaded_gain` is the drive of a
+/// module that holds children (learn.base_loaded_gain; 1 for the greedy controller itself).
+deploy::GreedyParameters greedy_parameters(const WorldSettings& world, double loaded_gain = 1.0);
 
 /// Maps a policy's outputs to the actions the modules execute, row by row:
 /// clip(base(observation) + output, -1, 1). One instance per set of settings; act() keeps
 /// no state, so it is shared freely.
 class ActionMap {
  public:
-  ActionMap(BaseController base, const EnvSettings& settings);
+  /// `loaded_gain`: the greedy base's drive for a module that holds children (see
+  /// greedy_parameters).
+  ActionMap(BaseController base, double loaded_gain, const EnvSettings& settings);
   /// `observations`: rows x observation size; `outputs` and `actions`: rows x 3. `actions`
   /// may be `outputs` itself.
   void apply(std::span<const float> observations, std::span<const float> outputs, std::span<float> actions) const;

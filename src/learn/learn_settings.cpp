@@ -16,6 +16,7 @@ struct LearnSettingsFields {
     visit("learn", "algo", l.algo);
     visit("learn", "alpha", l.alpha);
     visit("learn", "base", l.base);
+    visit("learn", "base_loaded_gain", l.base_loaded_gain);
     visit("learn", "steps", l.steps);
     visit("learn", "worlds", l.worlds);
     visit("learn", "env_threads", l.env_threads);
@@ -68,6 +69,12 @@ void validate(const LearnSettings& s) {
   if (!s.warm_start.empty() && s.base != BaseController::none) {
     throw Error("setting 'learn.warm_start' clones absolute actions and cannot start a residual policy "
                 "(learn.base = " + name_of(s.base) + "): use one or the other");
+  }
+  require(s.base_loaded_gain > 0 && s.base_loaded_gain <= 1, "base_loaded_gain", "must be in (0, 1]",
+          s.base_loaded_gain);
+  if (s.base_loaded_gain != 1.0 && s.base != BaseController::greedy) {
+    throw Error("setting 'learn.base_loaded_gain' scales the greedy base and needs learn.base = greedy (it is " +
+                name_of(s.base) + ")");
   }
   require(s.alpha >= -1 && s.alpha <= 1, "alpha", "must be in [-1, 1]", s.alpha);
   require(s.steps >= 1, "steps", "must be >= 1", static_cast<double>(s.steps));

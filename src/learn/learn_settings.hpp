@@ -36,6 +36,11 @@ struct LearnSettings {
   /// exactly as the greedy controller. greedy is the controller study's recipe
   /// (docs/results.md); none trains from scratch, as the paper does.
   BaseController base = BaseController::greedy;
+  /// With learn.base = greedy: the base's drive for a module that holds children, as a
+  /// fraction of the greedy law's, in (0, 1]. 1 is the greedy law; below 1 a module pulls
+  /// its subtree less hard against its own latch (docs/learning.md, round 9 of
+  /// docs/results.md).
+  double base_loaded_gain = 1.0;
   double alpha = 0.0;         ///< the frozen alpha of fixed-alpha, in [-1, 1]
   std::int64_t steps = 2'000'000;  ///< budget in agent-steps
   int worlds = 16;            ///< environments stepped together
