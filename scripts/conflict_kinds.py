@@ -4,7 +4,9 @@
 Reads the episode records (episodes/*.json) that `ffr rollout --out DIR` or `ffr eval --render
 --out DIR` wrote, and prints one row per folder: the events of each kind (SPEC §5), and how
 many disintegrations fell in the first --early control steps, where a latch that gives way
-under the modules' first pull from rest shows. --csv writes the same rows to a file.
+under the modules' first pull from rest shows. Two columns count modules, as CR does (SPEC §5:
+a module once, however many conflicts it causes): the causes per episode, and those of them
+whose first conflict fell in the first --early steps. --csv writes the same rows to a file.
 --latches also lists, per folder, which latches (cause, other module) gave way in those
 steps, with the number of episodes in which each did: a latch that breaks in every episode
 is one the start shape and the controller break together.
@@ -32,6 +34,7 @@ def count(folder, early):
     kinds = collections.Counter()
     early_breaks = 0
     early_latches = collections.Counter()
+    causes = early_causes = 0
     for path in paths:
         try:
             with open(path) as f:
@@ -39,13 +42,19 @@ def count(folder, early):
         except (OSError, ValueError, KeyError) as e:
             raise SystemExit(f"error: {path} is not an episode record: {e}")
         broken = set()
+        first_step = {}
         for event in events:
+            first_step[event["cause"]] = min(first_step.get(event["cause"], event["step"]), event["step"])
             kinds[event["kind"]] += 1
             if event["kind"] == "disintegration" and event["step"] <= early:
                 early_breaks += 1
                 broken.add((event["cause"], event.get("other")))
         early_latches.update(broken)
+        causes += len(first_step)
+        early_causes += sum(step <= early for step in first_step.values())
     row = {"folder": folder, "episodes": len(paths), **{k: kinds[k] for k in KINDS},
+           "causes_per_episode": round(causes / len(paths), 2),
+           f"causes_first_at_step_le_{early}": round(early_causes / len(paths), 2),
            f"disintegration_step_le_{early}": early_breaks}
     return row, early_latches
 

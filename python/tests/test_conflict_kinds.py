@@ -35,6 +35,8 @@ def test_counts_by_kind_and_early_breaks(tmp_path):
     rows = list(csv.DictReader(open(out_csv)))
     assert [(r["episodes"], r["collision"], r["disintegration"], r["closure"], r["disintegration_step_le_2"])
             for r in rows] == [("2", "1", "3", "1", "2"), ("1", "0", "0", "0", "0")]
+    # Module 0 causes every event: once per episode, first at step 1 in one of the two.
+    assert [(r["causes_per_episode"], r["causes_first_at_step_le_2"]) for r in rows] == [("1.0", "0.5"), ("0.0", "0.0")]
     # A wider start window takes in the third-step break.
     out = run(str(tmp_path / "a"), "--early", "3")
     assert out.stdout.splitlines()[1].endswith("| 3")
