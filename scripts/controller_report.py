@@ -35,6 +35,23 @@ def checks(row, greedy, modules):
             "AT": float(row["AT"]) <= at_ceiling}
 
 
+DECIMALS = {"MC": 1, "AT": 2, "CR": 1}
+
+
+def verdict(row, greedy, modules, met):
+    """"met" or "**not met**" for each target; where the figure and its bound print alike at
+    the table's precision, the exact pair follows, so a miss by 0.03 does not read as a tie."""
+    bounds = dict(zip(("MC", "CR", "AT"), targets(greedy, modules)))
+    marks = []
+    for metric in ("MC", "CR", "AT"):
+        mark = "met" if met[metric] else "**not met**"
+        value, bound, places = float(row[metric]), bounds[metric], DECIMALS[metric]
+        if f"{value:.{places}f}" == f"{bound:.{places}f}" and value != bound:
+            mark += f" ({value:.{places + 2}f} against {bound:.{places + 2}f})"
+        marks.append(mark)
+    return " | ".join(marks)
+
+
 def figure(row, metric):
     """mean ± episode SEM, and [seed SEM] where the table has one."""
     text = f"{float(row[metric]):.1f} ± {float(row[metric + '_sem']):.1f}" if metric != "AT" else \
@@ -112,8 +129,7 @@ def main():
             if r["method"] == "greedy":
                 continue
             g = greedy[r["task"]]
-            met = checks(r, g, args.modules)
-            marks = " | ".join("met" if met[m] else "**not met**" for m in ("MC", "CR", "AT"))
+            marks = verdict(r, g, args.modules, checks(r, g, args.modules))
             print(f"| {name} | {r['task']} | {r['method']} | {figure(r, 'MC')} | {figure(r, 'AT')} | {figure(r, 'CR')} | "
                   f"{float(g['MC']):.1f} / {float(g['AT']):.2f} / {float(g['CR']):.1f} | {marks} |")
 

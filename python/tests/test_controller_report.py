@@ -29,6 +29,16 @@ def test_the_targets_at_small_and_large_n(tmp_path):
     assert large.stdout.splitlines()[2].endswith("| **not met** | **not met** | **not met** |")
 
 
+def test_a_miss_that_prints_as_a_tie_shows_its_exact_figures(tmp_path):
+    # At N = 32 the MC floor is greedy's 100: 99.97 prints as 100.0 but misses it. CR 5.04
+    # prints as the ceiling 5.0 and misses it too; AT 0.9 is plainly within 1.0.
+    row = "r2t,appo,99.97,0.02,0.9,0.01,5.04,0.5,100,5,0.2,,,,0.03,0.4\n"
+    out = run(tmp_path, [row, GREEDY], "--modules", "32")
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.splitlines()[2].endswith(
+        "| **not met** (99.970 against 100.000) | **not met** (5.040 against 5.000) | met |")
+
+
 def test_the_tuning_score_counts_targets_and_averages_cr(tmp_path):
     rows = ["r2t,appo,100,0,0.9,0,2,1,20,1,0.1,,,,,\n", GREEDY,
             "r2a,appo,90,1,0.9,0,8,1,20,1,0.1,,,,,\n", "r2a,greedy,100,0,1.0,0,10,1,20,1,,,,,,\n"]
