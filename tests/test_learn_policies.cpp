@@ -21,7 +21,7 @@ struct Shipped {
   const char* task;
   int modules;
   double congruence_floor;  ///< a margin below the MC these 5 episodes gave when it was shipped
-  double break_cost;        ///< reward.c_b it was trained with (docs/results.md: rounds 4, 6 and 7)
+  double break_cost;        ///< reward.c_b it was trained with (docs/results.md: rounds 4, 6, 7 and 10)
   double away_cost;         ///< reward.c_a it was trained with (rounds 6 and 7)
 };
 
@@ -47,8 +47,9 @@ TEST_P(ShippedPolicy, LoadsAndReachesItsCongruence) {
 }
 
 // The seed-1 APPO runs of the controller study (docs/results.md); every one gave MC 100 on
-// these 5 episodes when it was shipped, but appo-r2phi-n32 (99.4) and the N = 64 ones
-// (r2t 99.2, r2a 96.3, r2phi 92.9; greedy's MC at N = 64 is 89.8-99.2).
+// these 5 episodes when it was shipped, but appo-r2phi-n32 (92.3, round 10's run; greedy's MC
+// on r2phi at N = 32 is 92.3) and the N = 64 ones (r2t 99.2, r2a 96.3, r2phi 92.9; greedy's MC
+// at N = 64 is 89.8-99.2).
 INSTANTIATE_TEST_SUITE_P(Tasks, ShippedPolicy,
                          ::testing::Values(Shipped{"appo-r2t", "r2t", 12, 99.0, 0.0, 0.0},
                                            Shipped{"appo-r2a", "r2a", 12, 99.0, 0.0, 0.0},
@@ -56,9 +57,9 @@ INSTANTIATE_TEST_SUITE_P(Tasks, ShippedPolicy,
                                            Shipped{"appo-r2t-n20", "r2t", 20, 99.0, 3.0, 0.05},
                                            Shipped{"appo-r2a-n20", "r2a", 20, 99.0, 3.0, 0.05},
                                            Shipped{"appo-r2phi-n20", "r2phi", 20, 99.0, 3.0, 0.05},
-                                           Shipped{"appo-r2t-n32", "r2t", 32, 99.0, 1.0, 0.05},
-                                           Shipped{"appo-r2a-n32", "r2a", 32, 99.0, 1.0, 0.05},
-                                           Shipped{"appo-r2phi-n32", "r2phi", 32, 98.0, 1.0, 0.05},
+                                           Shipped{"appo-r2t-n32", "r2t", 32, 99.0, 3.0, 0.05},
+                                           Shipped{"appo-r2a-n32", "r2a", 32, 99.0, 3.0, 0.05},
+                                           Shipped{"appo-r2phi-n32", "r2phi", 32, 91.0, 3.0, 0.05},
                                            Shipped{"appo-r2t-n64", "r2t", 64, 98.0, 3.0, 0.05},
                                            Shipped{"appo-r2a-n64", "r2a", 64, 90.0, 3.0, 0.05},
                                            Shipped{"appo-r2phi-n64", "r2phi", 64, 88.0, 3.0, 0.05}),
