@@ -74,6 +74,25 @@ TEST(GreedyLaw, LatchesOntoATouchingTargetParentAndLetsGoOnlyAsALeaf) {
   EXPECT_EQ(act(o)[2], 0.0f) << "on its target parent already: hold";
 }
 
+TEST(GreedyLaw, AModuleWhoseTargetParentIsItsOwnChildWaits) {
+  // The root of a start tree whose target parent is one of its children: the environment
+  // never latches a child (it is linked already), so a latch command would latch another
+  // touching module, which closes a cycle when that is a descendant.
+  auto o = observation(1.0f, 0.0f, 0.0f, 0.0f);
+  o[obs::kTargetParent] = 1.0f;
+  o[obs::kTargetParentNear] = 1.0f;
+  float* slot = o.data() + obs::kOwnSize + 2 * obs::kNeighbourSize;
+  slot[obs::kSlotIsTargetParent] = 1.0f;
+  slot[obs::kSlotPresent] = 1.0f;
+  EXPECT_EQ(act(o)[2], 1.0f) << "touching a target parent that is no child: latch";
+  slot[obs::kSlotIsChild] = 1.0f;
+  EXPECT_EQ(act(o)[2], 0.0f) << "the touching target parent is its own child: hold";
+  EXPECT_FLOAT_EQ(act(o)[0], 6.0f / 6.07f) << "it still drives towards its goal";
+  slot[obs::kSlotIsChild] = 0.0f;
+  o[obs::kOwnSize + 5 * obs::kNeighbourSize + obs::kSlotIsChild] = 1.0f;
+  EXPECT_EQ(act(o)[2], 1.0f) << "another slot's child does not stop the switch";
+}
+
 TEST(GreedyLaw, AModuleHoldingChildrenDrivesWithTheLoadedGain) {
   deploy::GreedyParameters p;
   p.loaded_gain = 0.4f;

@@ -33,14 +33,19 @@ inline constexpr double kGreedyTracking = 4.0;
 /// Writes the greedy action (sigma_1, sigma_2, delta_link) for one observation with
 /// `neighbours` slots: drive towards the goal with a speed profile that stops on it (feed-
 /// forward against the ground damping plus velocity feedback); latch, or switch, onto the
-/// target parent when touching it; a leaf latched to another module lets go (a leaf's
-/// release is no disintegration). Children are seen through the neighbour slots' flags; a
-/// module that holds any drives with p.loaded_gain of the force.
+/// target parent when touching it, unless the target parent is its own child; a leaf
+/// latched to another module lets go (a leaf's release is no disintegration). Children are
+/// seen through the neighbour slots' flags; a module that holds any drives with
+/// p.loaded_gain of the force.
 inline void greedy_action(const float* observation, std::size_t neighbours, const GreedyParameters& p,
                           float* action) {
   bool has_children = false;
+  bool target_parent_is_child = false;
   for (std::size_t s = 0; s < neighbours; ++s) {
-    has_children = has_children || observation[obs::kOwnSize + s * obs::kNeighbourSize + obs::kSlotIsChild] > 0.5f;
+    const float* slot = observation + obs::kOwnSize + s * obs::kNeighbourSize;
+    const bool is_child = slot[obs::kSlotIsChild] > 0.5f;
+    has_children = has_children || is_child;
+    target_parent_is_child = target_parent_is_child || (is_child && slot[obs::kSlotIsTargetParent] > 0.5f);
   }
   const double gain = has_children ? static_cast<double>(p.loaded_gain) : 1.0;
   const double gx = observation[obs::kGoal], gy = observation[obs::kGoal + 1];
@@ -58,8 +63,11 @@ inline void greedy_action(const float* observation, std::size_t neighbours, cons
   const double tx = observation[obs::kTargetParent], ty = observation[obs::kTargetParent + 1];
   const bool touches_target_parent = observation[obs::kTargetParentNear] > 0.5f &&
                                      std::sqrt(tx * tx + ty * ty) <= static_cast<double>(p.touch_distance);
+  // A latch request onto one's own child cannot be granted (children are no candidates),
+  // so the environment would latch another touching module, maybe a descendant, closing
+  // a cycle at every step: such a module waits until that child has moved on.
   float link = 0.0f;
-  if (touches_target_parent && !parent_is_target) {
+  if (touches_target_parent && !parent_is_target && !target_parent_is_child) {
     link = 1.0f;
   } else if (latched && !parent_is_target && !has_children) {
     link = -1.0f;
