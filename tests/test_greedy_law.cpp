@@ -171,5 +171,21 @@ TEST(GreedyLaw, TheGreedyControllerStillBuildsTheShapeWithFewConflicts) {
   EXPECT_LE(r.summary.conflict_rate.mean, 10.0);
 }
 
+TEST(GreedyLaw, TheGreedyControllerClosesNoCycleAtN64) {
+  // r2t at N = 64: the start tree's root has one of its children as target parent. Before
+  // the law held there, it closed a cycle every step or two for the whole episode.
+  EnvSettings s;
+  s.task.name = "r2t";
+  s.task.modules = 64;
+  auto task = std::make_shared<const Task>(make_task(s.task, s.world.radius));
+  GreedyController greedy;
+  const RolloutResult r = run_rollout(task, s, greedy, {1, 1000, true}, false);
+  ASSERT_EQ(r.records.size(), 1u);
+  int closures = 0;
+  for (const ConflictEvent& e : r.records[0].events) closures += e.kind == ConflictKind::closure;
+  EXPECT_EQ(closures, 0);
+  EXPECT_EQ(r.metrics[0].congruence, 100.0);
+}
+
 }  // namespace
 }  // namespace ffr
