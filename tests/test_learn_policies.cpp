@@ -21,7 +21,7 @@ struct Shipped {
   const char* task;
   int modules;
   double congruence_floor;  ///< a margin below the MC these 5 episodes gave when it was shipped
-  double break_cost;        ///< reward.c_b it was trained with (docs/results.md: rounds 4, 6, 7 and 10)
+  double break_cost;        ///< reward.c_b it was trained with (docs/results.md: rounds 7, 10 and 11)
   double away_cost;         ///< reward.c_a it was trained with (rounds 6 and 7)
 };
 
@@ -51,9 +51,9 @@ TEST_P(ShippedPolicy, LoadsAndReachesItsCongruence) {
 // on r2phi at N = 32 is 92.3) and the N = 64 ones (r2t 99.2, r2a 96.3, r2phi 92.9; greedy's MC
 // at N = 64 is 89.8-99.2).
 INSTANTIATE_TEST_SUITE_P(Tasks, ShippedPolicy,
-                         ::testing::Values(Shipped{"appo-r2t", "r2t", 12, 99.0, 0.0, 0.0},
-                                           Shipped{"appo-r2a", "r2a", 12, 99.0, 0.0, 0.0},
-                                           Shipped{"appo-r2phi", "r2phi", 12, 99.0, 0.0, 0.0},
+                         ::testing::Values(Shipped{"appo-r2t", "r2t", 12, 99.0, 3.0, 0.05},
+                                           Shipped{"appo-r2a", "r2a", 12, 99.0, 3.0, 0.05},
+                                           Shipped{"appo-r2phi", "r2phi", 12, 99.0, 3.0, 0.05},
                                            Shipped{"appo-r2t-n20", "r2t", 20, 99.0, 3.0, 0.05},
                                            Shipped{"appo-r2a-n20", "r2a", 20, 99.0, 3.0, 0.05},
                                            Shipped{"appo-r2phi-n20", "r2phi", 20, 99.0, 3.0, 0.05},
