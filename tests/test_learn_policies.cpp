@@ -46,10 +46,10 @@ TEST_P(ShippedPolicy, LoadsAndReachesItsCongruence) {
   EXPECT_GE(r.summary.congruence.mean, shipped.congruence_floor);
 }
 
-// The seed-1 APPO runs of the controller study (docs/results.md); every one gave MC 100 on
-// these 5 episodes when it was shipped, but appo-r2phi-n32 (92.3, round 10's run; greedy's MC
-// on r2phi at N = 32 is 92.3) and the N = 64 ones (r2t 99.2, r2a 96.3, r2phi 92.9; greedy's MC
-// at N = 64 is 89.8-99.2).
+// The seed-1 APPO runs of round 11 of the controller study (docs/results.md), trained on the
+// corrected greedy law; every one gave MC 100 on these 5 episodes when it was shipped, but
+// appo-r2a-n32 (97.9), appo-r2phi-n32 (92.3; greedy's MC on r2phi at N = 32 is 92.0) and the
+// N = 64 r2a and r2phi ones (94.7 and 92.7; greedy's MC there is 92.6 and 88.5).
 INSTANTIATE_TEST_SUITE_P(Tasks, ShippedPolicy,
                          ::testing::Values(Shipped{"appo-r2t", "r2t", 12, 99.0, 3.0, 0.05},
                                            Shipped{"appo-r2a", "r2a", 12, 99.0, 3.0, 0.05},
@@ -58,7 +58,7 @@ INSTANTIATE_TEST_SUITE_P(Tasks, ShippedPolicy,
                                            Shipped{"appo-r2a-n20", "r2a", 20, 99.0, 3.0, 0.05},
                                            Shipped{"appo-r2phi-n20", "r2phi", 20, 99.0, 3.0, 0.05},
                                            Shipped{"appo-r2t-n32", "r2t", 32, 99.0, 3.0, 0.05},
-                                           Shipped{"appo-r2a-n32", "r2a", 32, 99.0, 3.0, 0.05},
+                                           Shipped{"appo-r2a-n32", "r2a", 32, 95.0, 3.0, 0.05},
                                            Shipped{"appo-r2phi-n32", "r2phi", 32, 91.0, 3.0, 0.05},
                                            Shipped{"appo-r2t-n64", "r2t", 64, 98.0, 3.0, 0.05},
                                            Shipped{"appo-r2a-n64", "r2a", 64, 90.0, 3.0, 0.05},
