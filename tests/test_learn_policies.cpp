@@ -69,9 +69,9 @@ INSTANTIATE_TEST_SUITE_P(Tasks, ShippedPolicy,
                            return name;
                          });
 
-// The shipped generalist (docs/results.md, the fourth runs' seed 1): trained on random pairs
+// The shipped generalist (docs/results.md, the seventh runs' seed 1): trained on random pairs
 // of 8 to 32 modules, it builds a held-out pair of 30 and a named task of 12 it never saw.
-// Its MC on these 5 episodes when it was shipped: 100 and 97.3.
+// Its MC on these 5 episodes when it was shipped: 100 and 100.
 TEST(ShippedGeneralist, BuildsShapesItNeverSawAtAnyN) {
   const std::string dir = std::string(FFR_SOURCE_DIR) + "/data/policies/generalist";
   const std::string holdout = std::string(FFR_SOURCE_DIR) + "/data/tasks/holdout/";
