@@ -65,7 +65,9 @@ inline void greedy_action(const float* observation, std::size_t neighbours, cons
                                      std::sqrt(tx * tx + ty * ty) <= static_cast<double>(p.touch_distance);
   // A latch request onto one's own child cannot be granted (children are no candidates),
   // so the environment would latch another touching module, maybe a descendant, closing
-  // a cycle at every step: such a module waits until that child has moved on.
+  // a cycle at every step. Such a module waits for that child to move on, which may never
+  // come: a child holding children lets go only to switch onto its own target parent, and
+  // the target's root has none (docs/formulas.md).
   float link = 0.0f;
   if (touches_target_parent && !parent_is_target && !target_parent_is_child) {
     link = 1.0f;
