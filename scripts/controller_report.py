@@ -38,9 +38,10 @@ def checks(row, greedy, modules):
 DECIMALS = {"MC": 1, "AT": 2, "CR": 1}
 
 
-def verdict(row, greedy, modules, met):
+def verdict(row, greedy, modules):
     """"met" or "**not met**" for each target; where the figure and its bound print alike at
     the table's precision, the exact pair follows, so a miss by 0.03 does not read as a tie."""
+    met = checks(row, greedy, modules)
     bounds = dict(zip(("MC", "CR", "AT"), targets(greedy, modules)))
     marks = []
     for metric in ("MC", "CR", "AT"):
@@ -54,8 +55,8 @@ def verdict(row, greedy, modules, met):
 
 def figure(row, metric):
     """mean ± episode SEM, and [seed SEM] where the table has one."""
-    text = f"{float(row[metric]):.1f} ± {float(row[metric + '_sem']):.1f}" if metric != "AT" else \
-        f"{float(row[metric]):.2f} ± {float(row[metric + '_sem']):.2f}"
+    places = DECIMALS[metric]
+    text = f"{float(row[metric]):.{places}f} ± {float(row[metric + '_sem']):.{places}f}"
     seed = row.get(metric + "_seed_sem")
     return text + (f" [{float(seed):.1f}]" if seed else "")
 
@@ -129,7 +130,7 @@ def main():
             if r["method"] == "greedy":
                 continue
             g = greedy[r["task"]]
-            marks = verdict(r, g, args.modules, checks(r, g, args.modules))
+            marks = verdict(r, g, args.modules)
             print(f"| {name} | {r['task']} | {r['method']} | {figure(r, 'MC')} | {figure(r, 'AT')} | {figure(r, 'CR')} | "
                   f"{float(g['MC']):.1f} / {float(g['AT']):.2f} / {float(g['CR']):.1f} | {marks} |")
 

@@ -160,13 +160,18 @@ TEST(GreedyLaw, TheActionMapPassesTheLoadedGainToItsBase) {
   EXPECT_FLOAT_EQ(a[0], 0.4f * static_cast<float>(6.0 / s.world.f_max));
 }
 
-TEST(GreedyLaw, TheGreedyControllerStillBuildsTheShapeWithFewConflicts) {
+/// `episodes` greedy episodes of `task_name` at `modules` modules and evaluation seed 1000.
+RolloutResult greedy_rollout(const char* task_name, int modules, int episodes, bool record) {
   EnvSettings s;
-  s.task.name = "r2t";
-  s.task.modules = 12;
+  s.task.name = task_name;
+  s.task.modules = modules;
   auto task = std::make_shared<const Task>(make_task(s.task, s.world.radius));
   GreedyController greedy;
-  const RolloutResult r = run_rollout(task, s, greedy, {4, 1000, false}, false);
+  return run_rollout(task, s, greedy, {episodes, 1000, record}, false);
+}
+
+TEST(GreedyLaw, TheGreedyControllerStillBuildsTheShapeWithFewConflicts) {
+  const RolloutResult r = greedy_rollout("r2t", 12, 4, false);
   EXPECT_GE(r.summary.congruence.mean, 99.0);
   EXPECT_LE(r.summary.conflict_rate.mean, 10.0);
 }
@@ -174,12 +179,7 @@ TEST(GreedyLaw, TheGreedyControllerStillBuildsTheShapeWithFewConflicts) {
 TEST(GreedyLaw, TheGreedyControllerClosesNoCycleAtN64) {
   // r2t at N = 64: the start tree's root has one of its children as target parent. Before
   // the law held there, it closed a cycle every step or two for the whole episode.
-  EnvSettings s;
-  s.task.name = "r2t";
-  s.task.modules = 64;
-  auto task = std::make_shared<const Task>(make_task(s.task, s.world.radius));
-  GreedyController greedy;
-  const RolloutResult r = run_rollout(task, s, greedy, {1, 1000, true}, false);
+  const RolloutResult r = greedy_rollout("r2t", 64, 1, true);
   ASSERT_EQ(r.records.size(), 1u);
   int closures = 0;
   for (const ConflictEvent& e : r.records[0].events) closures += e.kind == ConflictKind::closure;
