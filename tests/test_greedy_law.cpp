@@ -113,6 +113,30 @@ TEST(GreedyLaw, AModuleHoldingChildrenDrivesWithTheLoadedGain) {
   EXPECT_EQ(a[2], 0.0f) << "the link is the law's";
 }
 
+TEST(GreedyLaw, WithASpeedLeadTheDesiredSpeedLeadsTheModulesOwnByAtMostIt) {
+  deploy::GreedyParameters p;
+  p.speed_lead = 0.5f;
+  std::vector<float> a(3);
+  auto o = observation(0.0f, 2.0f, 0.0f, 0.0f);
+  deploy::greedy_action(o.data(), kSlots, p, a.data());
+  // At rest: desired (0, 0.5) instead of (0, 1); force = 1 (2 x 0.5 + 4 x 0.5) = 3.
+  EXPECT_FLOAT_EQ(a[0], 0.0f);
+  EXPECT_FLOAT_EQ(a[1], 3.0f / 6.07f);
+  o[obs::kVelocity] = 0.3f;
+  o[obs::kVelocity + 1] = 0.4f;
+  deploy::greedy_action(o.data(), kSlots, p, a.data());
+  // |v| = 0.5, so desired (0, 1), the law's own: x: 4 (0 - 0.3) = -1.2; y: 2 + 4 (1 - 0.4) = 4.4.
+  EXPECT_NEAR(a[0], -1.2 / 6.07, 1e-6);
+  EXPECT_NEAR(a[1], 4.4 / 6.07, 1e-6);
+  o[obs::kGoal + 1] = 0.1f;
+  o[obs::kVelocity] = 0.0f;
+  o[obs::kVelocity + 1] = 0.0f;
+  deploy::greedy_action(o.data(), kSlots, p, a.data());
+  // Near the goal the profile's 2 |g| = 0.2 is below the lead: force = 6 x 0.2 = 1.2.
+  EXPECT_NEAR(a[1], 1.2 / 6.07, 1e-6);
+  EXPECT_EQ(a[2], 0.0f) << "the link is the law's";
+}
+
 TEST(GreedyLaw, TheResidualActionIsTheClippedSumWithTheCorrection) {
   const auto o = observation(2.0f, 0.0f, 0.0f, 0.0f);  // greedy: (6/6.07, 0, 0)
   const float correction[3] = {0.5f, -0.25f, 0.7f};
@@ -132,12 +156,15 @@ TEST(GreedyLaw, ParametersComeFromTheWorldSettings) {
   EXPECT_FLOAT_EQ(p.touch_distance, 1.1f);
   EXPECT_FLOAT_EQ(p.f_max, static_cast<float>(w.f_max));
   EXPECT_EQ(p.loaded_gain, 1.0f) << "the greedy controller is the plain law";
-  EXPECT_FLOAT_EQ(greedy_parameters(w, 0.4).loaded_gain, 0.4f);
+  EXPECT_EQ(p.speed_lead, 0.0f);
+  const deploy::GreedyParameters tuned = greedy_parameters(w, {0.4, 0.5});
+  EXPECT_FLOAT_EQ(tuned.loaded_gain, 0.4f);
+  EXPECT_FLOAT_EQ(tuned.speed_lead, 0.5f);
 }
 
 TEST(GreedyLaw, ActionMapWithoutABaseOnlyClips) {
   EnvSettings s;
-  const ActionMap none(BaseController::none, 1.0, s), greedy(BaseController::greedy, 1.0, s);
+  const ActionMap none(BaseController::none, {}, s), greedy(BaseController::greedy, {}, s);
   const auto o = observation(2.0f, 0.0f, 0.0f, 0.0f);
   const std::vector<float> out = {1.5f, -0.2f, -3.0f};
   std::vector<float> a(3), g(3);
@@ -149,15 +176,17 @@ TEST(GreedyLaw, ActionMapWithoutABaseOnlyClips) {
   EXPECT_EQ(g[2], -1.0f);
 }
 
-TEST(GreedyLaw, TheActionMapPassesTheLoadedGainToItsBase) {
+TEST(GreedyLaw, TheActionMapPassesItsTuningToItsBase) {
   EnvSettings s;
-  const ActionMap gentle(BaseController::greedy, 0.4, s);
+  const ActionMap gentle(BaseController::greedy, {0.4, 0.0}, s), soft_start(BaseController::greedy, {1.0, 0.5}, s);
   auto o = observation(2.0f, 0.0f, 0.0f, 0.0f);
   o[obs::kOwnSize + obs::kSlotIsChild] = 1.0f;
   const std::vector<float> zero = {0.0f, 0.0f, 0.0f};
   std::vector<float> a(3);
   gentle.apply(o, zero, a);
   EXPECT_FLOAT_EQ(a[0], 0.4f * static_cast<float>(6.0 / s.world.f_max));
+  soft_start.apply(o, zero, a);
+  EXPECT_FLOAT_EQ(a[0], static_cast<float>(3.0 / s.world.f_max)) << "from rest, half the desired speed";
 }
 
 /// `episodes` greedy episodes of `task_name` at `modules` modules and evaluation seed 1000.

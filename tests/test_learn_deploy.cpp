@@ -180,41 +180,61 @@ TEST(Deploy, AVersionOneFileWithoutABaseStillActs) {
   EXPECT_EQ(p.load(old.data(), old.size()), deploy::Status::corrupt);
 }
 
-TEST(Deploy, TheLoadedGainRoundTripsAndAVersionTwoFileActsWithTheGreedyLawsOwn) {
+/// `current` (a greedy-base file of today's version) as version `version` wrote it: only the
+/// first `constants` greedy constants, which start after the base field.
+std::vector<unsigned char> as_older_version(const std::vector<unsigned char>& current, unsigned char version,
+                                            std::size_t constants) {
+  constexpr std::size_t kConstantsAt = 4 + 4 + 8 * 4 + 4;
+  std::vector<unsigned char> old(current.begin(), current.begin() + kConstantsAt + 4 * constants);
+  old.insert(old.end(), current.begin() + kConstantsAt + 4 * 7, current.end() - 8);
+  old[4] = version;
+  const std::uint64_t sum = deploy::detail::checksum(old.data(), old.size());
+  for (int b = 0; b < 8; ++b) old.push_back(static_cast<unsigned char>(sum >> (8 * b)));
+  return old;
+}
+
+TEST(Deploy, TheBaseTuningRoundTripsAndOlderFilesActWithTheGreedyLawsOwn) {
   PolicyController torch_policy(kShipped, true, 0);
   deploy::PolicyData data = export_policy(torch_policy, 0);
   ASSERT_EQ(data.base, 1u);
   EXPECT_EQ(data.greedy.loaded_gain, 1.0f);
+  EXPECT_EQ(data.greedy.speed_lead, 0.0f);
   const std::vector<unsigned char> plain = deploy::serialize(data);
   data.greedy.loaded_gain = 0.4f;
+  data.greedy.speed_lead = 0.5f;
   const std::vector<unsigned char> gentle = deploy::serialize(data);
   deploy::PolicyData read;
   ASSERT_EQ(deploy::parse(gentle.data(), gentle.size(), read), deploy::Status::ok);
   EXPECT_EQ(read.greedy.loaded_gain, 0.4f);
+  EXPECT_EQ(read.greedy.speed_lead, 0.5f);
 
-  // Version 2 is version 3 without the gain, the sixth greedy constant after the base field.
-  constexpr std::size_t kGainAt = 4 + 4 + 8 * 4 + 4 + 5 * 4;
-  std::vector<unsigned char> old(plain.begin(), plain.begin() + kGainAt);
-  old.insert(old.end(), plain.begin() + kGainAt + 4, plain.end() - 8);
-  old[4] = 2;
-  const std::uint64_t sum = deploy::detail::checksum(old.data(), old.size());
-  for (int b = 0; b < 8; ++b) old.push_back(static_cast<unsigned char>(sum >> (8 * b)));
-  ASSERT_EQ(deploy::parse(old.data(), old.size(), read), deploy::Status::ok);
-  EXPECT_EQ(read.greedy.loaded_gain, 1.0f);
+  // Version 2 had five greedy constants, version 3 six (the gain).
+  const std::vector<unsigned char> v2 = as_older_version(plain, 2, 5), v3 = as_older_version(plain, 3, 6);
+  for (const auto* old : {&v2, &v3}) {
+    ASSERT_EQ(deploy::parse(old->data(), old->size(), read), deploy::Status::ok);
+    EXPECT_EQ(read.greedy.loaded_gain, 1.0f);
+    EXPECT_EQ(read.greedy.speed_lead, 0.0f);
+  }
 
-  const deploy::Policy now = loaded(plain), before = loaded(old), soft = loaded(gentle);
-  std::vector<float> observation(static_cast<std::size_t>(now.observation_size()), 0.0f), a(3), b(3), c(3);
+  const deploy::Policy now = loaded(plain), before = loaded(v2), last = loaded(v3), soft = loaded(gentle);
+  std::vector<float> observation(static_cast<std::size_t>(now.observation_size()), 0.0f), a(3), b(3), c(3), d(3);
   observation[obs::kGoal] = 2.0f;
   observation[obs::kOwnSize + obs::kSlotIsChild] = 1.0f;
   now.act(observation.data(), a.data());
   before.act(observation.data(), b.data());
-  soft.act(observation.data(), c.data());
+  last.act(observation.data(), c.data());
+  soft.act(observation.data(), d.data());
   EXPECT_EQ(a, b);
-  EXPECT_NE(a[0], c[0]) << "a module holding a child drives more softly under gain 0.4";
+  EXPECT_EQ(a, c);
+  EXPECT_NE(a[0], d[0]) << "a module holding a child drives more softly under the tuning";
 
   data.greedy.loaded_gain = 0.0f;
   const std::vector<unsigned char> stalled = deploy::serialize(data);
   EXPECT_EQ(deploy::parse(stalled.data(), stalled.size(), read), deploy::Status::corrupt);
+  data.greedy.loaded_gain = 1.0f;
+  data.greedy.speed_lead = -0.5f;
+  const std::vector<unsigned char> backwards = deploy::serialize(data);
+  EXPECT_EQ(deploy::parse(backwards.data(), backwards.size(), read), deploy::Status::corrupt);
 }
 
 }  // namespace

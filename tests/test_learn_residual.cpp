@@ -229,19 +229,22 @@ TEST(Residual, ACheckpointWrittenBeforeResidualControlActsAlone) {
   fs::remove_all(dir);
 }
 
-TEST(Residual, AnUntrainedPolicyOnAGentlerBaseActsAsTheLawWithThatGain) {
+TEST(Residual, AnUntrainedPolicyOnAGentlerBaseActsAsTheLawWithThatTuning) {
   RunSettings s = tiny("appo", "greedy", 12);
   s.learn.base_loaded_gain = 0.4;
+  s.learn.base_speed_lead = 0.5;
   const fs::path dir = untrained(s, "untrained_gentle");
   PolicyController policy(dir.string(), true, 0);
   EXPECT_EQ(policy.settings().learn.base_loaded_gain, 0.4) << "the gain is read back from the run";
+  EXPECT_EQ(policy.settings().learn.base_speed_lead, 0.5) << "and the lead";
   deploy::Policy exported;
   const std::vector<unsigned char> bytes = deploy::serialize(export_policy(policy, 0));
   ASSERT_EQ(exported.load(bytes.data(), bytes.size()), deploy::Status::ok);
 
   auto task = std::make_shared<const Task>(make_task(s.env.task, s.env.world.radius));
   Env env(task, s.env);
-  const deploy::GreedyParameters gentle = greedy_parameters(s.env.world, 0.4), plain = greedy_parameters(s.env.world);
+  const deploy::GreedyParameters gentle = greedy_parameters(s.env.world, {0.4, 0.5}),
+                                 plain = greedy_parameters(s.env.world);
   std::vector<float> actions(static_cast<std::size_t>(env.size()) * Env::kActionSize), law(Env::kActionSize),
       greedy(Env::kActionSize), on_board(Env::kActionSize);
   long differing = 0, softer = 0;
@@ -262,16 +265,37 @@ TEST(Residual, AnUntrainedPolicyOnAGentlerBaseActsAsTheLawWithThatGain) {
   };
   run_episode(env, policy, 1, actions, hooks);
   EXPECT_EQ(differing, 0);
-  EXPECT_GT(softer, 0) << "modules that hold children drive more softly than under the greedy law";
+  EXPECT_GT(softer, 0) << "modules start and drive more softly than under the greedy law";
   fs::remove_all(dir);
 }
 
-TEST(Residual, ALoadedGainOutsideItsRangeOrWithoutAGreedyBaseIsRefused) {
+TEST(Residual, ABaseTuningOutsideItsRangeOrWithoutAGreedyBaseIsRefused) {
   RunSettings s = tiny("appo", "greedy", 6);
   for (const double gain : {0.0, -0.5, 1.5}) {
     s.learn.base_loaded_gain = gain;
     EXPECT_THROW(validate(s.learn), Error) << gain;
   }
+  s.learn.base_loaded_gain = 1.0;
+  for (const double lead : {-0.1, 2e3, std::nan("")}) {
+    s.learn.base_speed_lead = lead;
+    try {
+      validate(s.learn);
+      ADD_FAILURE() << "speed lead " << lead << " accepted";
+    } catch (const Error& e) {
+      EXPECT_THAT(e.what(), HasSubstr("learn.base_speed_lead"));
+    }
+  }
+  s.learn.base_speed_lead = 0.5;
+  EXPECT_NO_THROW(validate(s.learn));
+  s.learn.base = BaseController::none;
+  try {
+    validate(s.learn);
+    ADD_FAILURE() << "a speed lead without a base accepted";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("learn.base_speed_lead"));
+  }
+  s.learn.base = BaseController::greedy;
+  s.learn.base_speed_lead = 0.0;
   s.learn.base_loaded_gain = 0.4;
   s.learn.base = BaseController::none;
   try {

@@ -23,6 +23,10 @@ struct GreedyParameters {
   /// (learn.base_loaded_gain; 1 is the greedy law itself). Below 1 such a module pulls its
   /// subtree less hard against its own latch, which the first pull from rest breaks.
   float loaded_gain = 1.0f;
+  /// m/s, >= 0; 0 is the greedy law itself. Above 0 the desired speed leads the module's own
+  /// speed by at most this (learn.base_speed_lead), so every module starts from rest with a
+  /// softer pull, which the latches of the start shape then survive more often.
+  float speed_lead = 0.0f;
 };
 
 /// 1/s: the desired speed falls linearly inside 1/kGreedyGain of the goal, so it stops there.
@@ -36,7 +40,8 @@ inline constexpr double kGreedyTracking = 4.0;
 /// target parent when touching it, unless the target parent is its own child; a leaf
 /// latched to another module lets go (a leaf's release is no disintegration). Children are
 /// seen through the neighbour slots' flags; a module that holds any drives with
-/// p.loaded_gain of the force.
+/// p.loaded_gain of the force. With p.speed_lead > 0 the desired speed is at most the
+/// module's own speed plus p.speed_lead.
 inline void greedy_action(const float* observation, std::size_t neighbours, const GreedyParameters& p,
                           float* action) {
   bool has_children = false;
@@ -50,8 +55,12 @@ inline void greedy_action(const float* observation, std::size_t neighbours, cons
   const double gain = has_children ? static_cast<double>(p.loaded_gain) : 1.0;
   const double gx = observation[obs::kGoal], gy = observation[obs::kGoal + 1];
   const double distance = std::sqrt(gx * gx + gy * gy);
-  const double speed = distance > 1e-9 ? std::min(static_cast<double>(p.v_max), kGreedyGain * distance) / distance : 0.0;
   const double velocity[2] = {observation[obs::kVelocity], observation[obs::kVelocity + 1]};
+  double desired_speed = std::min(static_cast<double>(p.v_max), kGreedyGain * distance);
+  if (p.speed_lead > 0.0f) {
+    desired_speed = std::min(desired_speed, std::hypot(velocity[0], velocity[1]) + static_cast<double>(p.speed_lead));
+  }
+  const double speed = distance > 1e-9 ? desired_speed / distance : 0.0;
   const double desired[2] = {gx * speed, gy * speed};
   for (int c = 0; c < 2; ++c) {
     const double force = p.mass * (p.linear_damping * desired[c] + kGreedyTracking * (desired[c] - velocity[c]));

@@ -7,15 +7,16 @@
 
 namespace ffr {
 
-deploy::GreedyParameters greedy_parameters(const WorldSettings& w, double loaded_gain) {
+deploy::GreedyParameters greedy_parameters(const WorldSettings& w, const BaseTuning& tuning) {
   return {static_cast<float>(w.v_max),       static_cast<float>(w.mass),
           static_cast<float>(w.linear_damping), static_cast<float>(w.f_max),
-          static_cast<float>(2.0 * w.radius + w.c_tol), static_cast<float>(loaded_gain)};
+          static_cast<float>(2.0 * w.radius + w.c_tol), static_cast<float>(tuning.loaded_gain),
+          static_cast<float>(tuning.speed_lead)};
 }
 
-ActionMap::ActionMap(BaseController base, double loaded_gain, const EnvSettings& settings)
+ActionMap::ActionMap(BaseController base, const BaseTuning& tuning, const EnvSettings& settings)
     : base_(base),
-      greedy_(greedy_parameters(settings.world, loaded_gain)),
+      greedy_(greedy_parameters(settings.world, tuning)),
       neighbours_(static_cast<std::size_t>(settings.observation.neighbours)),
       observation_size_(static_cast<std::size_t>(observation_size(settings.observation))) {}
 

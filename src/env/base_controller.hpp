@@ -16,18 +16,23 @@ struct EnumNames<BaseController> {
                                                                            {"greedy", BaseController::greedy}};
 };
 
-/// The greedy law's constants for these world settings; `loaded_gain` is the drive of a
-/// module that holds children (learn.base_loaded_gain; 1 for the greedy controller itself).
-deploy::GreedyParameters greedy_parameters(const WorldSettings& world, double loaded_gain = 1.0);
+/// How a residual base departs from the greedy law; the defaults are the law itself, as
+/// the greedy controller runs it (docs/formulas.md).
+struct BaseTuning {
+  double loaded_gain = 1.0;  ///< learn.base_loaded_gain: the drive of a module that holds children
+  double speed_lead = 0.0;   ///< learn.base_speed_lead: m/s the desired speed may lead the own speed; 0: no limit
+};
+
+/// The greedy law's constants for these world settings, tuned by `tuning`.
+deploy::GreedyParameters greedy_parameters(const WorldSettings& world, const BaseTuning& tuning = {});
 
 /// Maps a policy's outputs to the actions the modules execute, row by row:
 /// clip(base(observation) + output, -1, 1). One instance per set of settings; act() keeps
 /// no state, so it is shared freely.
 class ActionMap {
  public:
-  /// `loaded_gain`: the greedy base's drive for a module that holds children (see
-  /// greedy_parameters).
-  ActionMap(BaseController base, double loaded_gain, const EnvSettings& settings);
+  /// `tuning`: how the greedy base departs from the greedy law (see greedy_parameters).
+  ActionMap(BaseController base, const BaseTuning& tuning, const EnvSettings& settings);
   /// `observations`: rows x observation size; `outputs` and `actions`: rows x 3. `actions`
   /// may be `outputs` itself.
   void apply(std::span<const float> observations, std::span<const float> outputs, std::span<float> actions) const;

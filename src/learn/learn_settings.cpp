@@ -17,6 +17,7 @@ struct LearnSettingsFields {
     visit("learn", "alpha", l.alpha);
     visit("learn", "base", l.base);
     visit("learn", "base_loaded_gain", l.base_loaded_gain);
+    visit("learn", "base_speed_lead", l.base_speed_lead);
     visit("learn", "steps", l.steps);
     visit("learn", "worlds", l.worlds);
     visit("learn", "env_threads", l.env_threads);
@@ -72,9 +73,14 @@ void validate(const LearnSettings& s) {
   }
   require(s.base_loaded_gain > 0 && s.base_loaded_gain <= 1, "base_loaded_gain", "must be in (0, 1]",
           s.base_loaded_gain);
-  if (s.base_loaded_gain != 1.0 && s.base != BaseController::greedy) {
-    throw Error("setting 'learn.base_loaded_gain' scales the greedy base and needs learn.base = greedy (it is " +
-                name_of(s.base) + ")");
+  require(s.base_speed_lead >= 0 && s.base_speed_lead <= 1e3, "base_speed_lead", "must be in [0, 1000] m/s",
+          s.base_speed_lead);
+  for (const auto& [key, departs] : {std::pair{"base_loaded_gain", s.base_loaded_gain != 1.0},
+                                     std::pair{"base_speed_lead", s.base_speed_lead != 0.0}}) {
+    if (departs && s.base != BaseController::greedy) {
+      throw Error(std::string("setting 'learn.") + key + "' tunes the greedy base and needs learn.base = greedy (it is " +
+                  name_of(s.base) + ")");
+    }
   }
   require(s.alpha >= -1 && s.alpha <= 1, "alpha", "must be in [-1, 1]", s.alpha);
   require(s.steps >= 1, "steps", "must be >= 1", static_cast<double>(s.steps));
@@ -128,6 +134,8 @@ RunSettings run_settings_from_json(const nlohmann::json& j) {
   settings_from_json(learn, s, LearnSettingsFields{});
   return s;
 }
+
+BaseTuning base_tuning(const LearnSettings& s) { return {s.base_loaded_gain, s.base_speed_lead}; }
 
 nlohmann::json with_settings_added_since(nlohmann::json j) {
   struct Added {

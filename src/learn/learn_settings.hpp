@@ -41,6 +41,10 @@ struct LearnSettings {
   /// its subtree less hard against its own latch (docs/learning.md, round 9 of
   /// docs/results.md).
   double base_loaded_gain = 1.0;
+  /// With learn.base = greedy: m/s by which the base's desired speed may lead the module's
+  /// own speed, >= 0; 0 is the greedy law. Above 0 every module starts from rest with a
+  /// softer pull (docs/learning.md, round 13 of docs/results.md).
+  double base_speed_lead = 0.0;
   double alpha = 0.0;         ///< the frozen alpha of fixed-alpha, in [-1, 1]
   std::int64_t steps = 2'000'000;  ///< budget in agent-steps
   int worlds = 16;            ///< environments stepped together
@@ -108,6 +112,8 @@ struct RunSettings {
 
 /// Throws Error naming the first setting out of range or unknown.
 void validate(const LearnSettings& s);
+/// The greedy base's tuning these settings name (learn.base_loaded_gain, base_speed_lead).
+BaseTuning base_tuning(const LearnSettings& s);
 /// {"world": ..., ..., "learn": {...}}: the environment's sections plus "learn".
 nlohmann::json run_settings_to_json(const RunSettings& s);
 RunSettings run_settings_from_json(const nlohmann::json& j);

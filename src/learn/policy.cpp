@@ -22,7 +22,7 @@ PolicyController::PolicyController(const std::string& path, bool deterministic, 
   torch::serialize::InputArchive archive;
   info_ = read_checkpoint(file, archive);
   settings_ = run_settings_from_json(info_.settings);
-  action_map_ = ActionMap(settings_.learn.base, settings_.learn.base_loaded_gain, settings_.env);
+  action_map_ = ActionMap(settings_.learn.base, base_tuning(settings_.learn), settings_.env);
   if (observation_size > 0 && observation_size != info_.observation_size) {
     throw Error("policy '" + file + "' was trained with observation size " + std::to_string(info_.observation_size) +
                 " but this task's settings give " + std::to_string(observation_size) +

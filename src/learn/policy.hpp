@@ -36,7 +36,7 @@ class PolicyController final : public Controller {
   RunSettings settings_;
   std::unique_ptr<Method> method_;
   std::unique_ptr<PpoLearner> learner_;
-  ActionMap action_map_{BaseController::none, 1.0, EnvSettings{}};
+  ActionMap action_map_{BaseController::none, BaseTuning{}, EnvSettings{}};
   bool deterministic_;
   Rng rng_;
   std::vector<float> coordination_, noise_;

@@ -35,7 +35,7 @@ deploy::PolicyData export_policy(PolicyController& policy, std::uint64_t seed) {
   data.layers = static_cast<std::uint32_t>(l.layers);
   if (l.base == BaseController::greedy) {
     data.base = 1;
-    data.greedy = greedy_parameters(policy.settings().env.world, l.base_loaded_gain);
+    data.greedy = greedy_parameters(policy.settings().env.world, base_tuning(l));
   }
   data.coordination = policy.coordination(policy.info().modules, seed);
   // The mean MLP is a Sequential of Linear, Tanh, ..., Linear: Linear k sits at index 2k.

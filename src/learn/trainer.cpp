@@ -104,7 +104,7 @@ Trainer::Trainer(const RunSettings& settings, std::uint64_t seed, std::string di
       seed_(seed),
       dir_(std::move(dir)),
       group_(group),
-      action_map_(settings.learn.base, settings.learn.base_loaded_gain, settings.env),
+      action_map_(settings.learn.base, base_tuning(settings.learn), settings.env),
       rng_(process_rng(seed, group.rank())) {
   validate(settings_.env);
   validate(settings_.learn);
