@@ -269,42 +269,36 @@ TEST(Residual, AnUntrainedPolicyOnAGentlerBaseActsAsTheLawWithThatTuning) {
   fs::remove_all(dir);
 }
 
+/// validate()'s message for `l`, or "accepted" when it passes.
+std::string refusal(const LearnSettings& l) {
+  try {
+    validate(l);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
 TEST(Residual, ABaseTuningOutsideItsRangeOrWithoutAGreedyBaseIsRefused) {
   RunSettings s = tiny("appo", "greedy", 6);
   for (const double gain : {0.0, -0.5, 1.5}) {
     s.learn.base_loaded_gain = gain;
-    EXPECT_THROW(validate(s.learn), Error) << gain;
+    EXPECT_THAT(refusal(s.learn), HasSubstr("learn.base_loaded_gain")) << gain;
   }
   s.learn.base_loaded_gain = 1.0;
   for (const double lead : {-0.1, 2e3, std::nan("")}) {
     s.learn.base_speed_lead = lead;
-    try {
-      validate(s.learn);
-      ADD_FAILURE() << "speed lead " << lead << " accepted";
-    } catch (const Error& e) {
-      EXPECT_THAT(e.what(), HasSubstr("learn.base_speed_lead"));
-    }
+    EXPECT_THAT(refusal(s.learn), HasSubstr("learn.base_speed_lead")) << lead;
   }
   s.learn.base_speed_lead = 0.5;
-  EXPECT_NO_THROW(validate(s.learn));
+  EXPECT_EQ(refusal(s.learn), "accepted");
   s.learn.base = BaseController::none;
-  try {
-    validate(s.learn);
-    ADD_FAILURE() << "a speed lead without a base accepted";
-  } catch (const Error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("learn.base_speed_lead"));
-  }
-  s.learn.base = BaseController::greedy;
+  EXPECT_THAT(refusal(s.learn), HasSubstr("learn.base_speed_lead")) << "a speed lead without a base";
   s.learn.base_speed_lead = 0.0;
   s.learn.base_loaded_gain = 0.4;
-  s.learn.base = BaseController::none;
-  try {
-    validate(s.learn);
-    ADD_FAILURE() << "a loaded gain without a base accepted";
-  } catch (const Error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("learn.base_loaded_gain"));
-    EXPECT_THAT(e.what(), HasSubstr("learn.base = greedy"));
-  }
+  const std::string without_base = refusal(s.learn);
+  EXPECT_THAT(without_base, HasSubstr("learn.base_loaded_gain")) << "a loaded gain without a base";
+  EXPECT_THAT(without_base, HasSubstr("learn.base = greedy"));
 }
 
 TEST(Residual, UnknownBaseAndWarmStartOnAResidualAreRefused) {
