@@ -20,6 +20,7 @@
 #include "env/env.hpp"
 #include "env/rollout.hpp"
 #include "env/task.hpp"
+#include "error_of.hpp"
 #include "learn/policy.hpp"
 #include "learn/policy_export.hpp"
 #include "learn/trainer.hpp"
@@ -31,6 +32,7 @@ namespace {
 using namespace ffr;
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using ffr::test::error_of;
 
 fs::path scratch(const std::string& name) { return test::scratch_dir("residual", name); }
 
@@ -269,34 +271,24 @@ TEST(Residual, AnUntrainedPolicyOnAGentlerBaseActsAsTheLawWithThatTuning) {
   fs::remove_all(dir);
 }
 
-/// validate()'s message for `l`, or "accepted" when it passes.
-std::string refusal(const LearnSettings& l) {
-  try {
-    validate(l);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "accepted";
-}
-
 TEST(Residual, ABaseTuningOutsideItsRangeOrWithoutAGreedyBaseIsRefused) {
   RunSettings s = tiny("appo", "greedy", 6);
   for (const double gain : {0.0, -0.5, 1.5}) {
     s.learn.base_loaded_gain = gain;
-    EXPECT_THAT(refusal(s.learn), HasSubstr("learn.base_loaded_gain")) << gain;
+    EXPECT_THAT(error_of([&] { validate(s.learn); }), HasSubstr("learn.base_loaded_gain")) << gain;
   }
   s.learn.base_loaded_gain = 1.0;
   for (const double lead : {-0.1, 2e3, std::nan("")}) {
     s.learn.base_speed_lead = lead;
-    EXPECT_THAT(refusal(s.learn), HasSubstr("learn.base_speed_lead")) << lead;
+    EXPECT_THAT(error_of([&] { validate(s.learn); }), HasSubstr("learn.base_speed_lead")) << lead;
   }
   s.learn.base_speed_lead = 0.5;
-  EXPECT_EQ(refusal(s.learn), "accepted");
+  EXPECT_NO_THROW(validate(s.learn));
   s.learn.base = BaseController::none;
-  EXPECT_THAT(refusal(s.learn), HasSubstr("learn.base_speed_lead")) << "a speed lead without a base";
+  EXPECT_THAT(error_of([&] { validate(s.learn); }), HasSubstr("learn.base_speed_lead")) << "a speed lead without a base";
   s.learn.base_speed_lead = 0.0;
   s.learn.base_loaded_gain = 0.4;
-  const std::string without_base = refusal(s.learn);
+  const std::string without_base = error_of([&] { validate(s.learn); });
   EXPECT_THAT(without_base, HasSubstr("learn.base_loaded_gain")) << "a loaded gain without a base";
   EXPECT_THAT(without_base, HasSubstr("learn.base = greedy"));
 }

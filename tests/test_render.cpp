@@ -9,7 +9,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -18,6 +17,7 @@
 #include "core/error.hpp"
 #include "env/env.hpp"
 #include "env/task.hpp"
+#include "error_of.hpp"
 #include "render/colours.hpp"
 #include "render/gif_writer.hpp"
 #include "render/render.hpp"
@@ -29,6 +29,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using colours::Rgb;
+using test::error_of;
 
 /// A fresh folder per test, removed afterwards.
 class RenderTest : public ::testing::Test {
@@ -82,15 +83,6 @@ struct Png {
   return ::testing::AssertionFailure() << "colour (" << int{actual.r} << ", " << int{actual.g} << ", "
                                        << int{actual.b} << ") instead of (" << int{expected.r} << ", "
                                        << int{expected.g} << ", " << int{expected.b} << ")";
-}
-
-std::string error_of(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
 }
 
 /// Three modules in a row, 2 and 1 latched towards 0.

@@ -11,6 +11,7 @@
 
 #include "core/error.hpp"
 #include "env/settings.hpp"
+#include "error_of.hpp"
 
 namespace ffr {
 namespace {
@@ -19,17 +20,7 @@ using ::testing::AllOf;
 using ::testing::HasSubstr;
 using nlohmann::json;
 
-/// The message of the Error that `f` throws; fails the test when it throws nothing.
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected ffr::Error";
-  return {};
-}
+using test::error_of;
 
 json defaults_json() {
   json j;
