@@ -12,7 +12,14 @@
 
 namespace ffr::deploy {
 
-/// The physical constants the law needs (SPEC §1), as the world settings give them.
+/// 1/s: the greedy law's desired speed falls linearly inside 1/kGreedyGain of the goal, so
+/// it stops there.
+inline constexpr double kGreedyGain = 2.0;
+/// 1/s: feedback on the velocity error.
+inline constexpr double kGreedyTracking = 4.0;
+
+/// The constants the law needs: the physical ones (SPEC §1), as the world settings give
+/// them, then how a residual base departs from the law (the defaults are the law itself).
 struct GreedyParameters {
   float v_max = 1.0f;            ///< speed cap
   float mass = 1.0f;             ///< module mass
@@ -27,12 +34,12 @@ struct GreedyParameters {
   /// speed by at most this (learn.base_speed_lead), so every module starts from rest with a
   /// softer pull, which the latches of the start shape then survive more often.
   float speed_lead = 0.0f;
+  /// 1/s, > 0; kGreedyGain is the greedy law itself. The desired speed inside
+  /// v_max / approach_gain of the goal is approach_gain x the distance
+  /// (learn.base_approach_gain): above the law's, a module keeps its speed closer to the
+  /// goal and settles there sooner.
+  float approach_gain = static_cast<float>(kGreedyGain);
 };
-
-/// 1/s: the desired speed falls linearly inside 1/kGreedyGain of the goal, so it stops there.
-inline constexpr double kGreedyGain = 2.0;
-/// 1/s: feedback on the velocity error.
-inline constexpr double kGreedyTracking = 4.0;
 
 /// Writes the greedy action (sigma_1, sigma_2, delta_link) for one observation with
 /// `neighbours` slots: drive towards the goal with a speed profile that stops on it (feed-
@@ -41,7 +48,7 @@ inline constexpr double kGreedyTracking = 4.0;
 /// latched to another module lets go (a leaf's release is no disintegration). Children are
 /// seen through the neighbour slots' flags; a module that holds any drives with
 /// p.loaded_gain of the force. With p.speed_lead > 0 the desired speed is at most the
-/// module's own speed plus p.speed_lead.
+/// module's own speed plus p.speed_lead; near the goal it is p.approach_gain x the distance.
 inline void greedy_action(const float* observation, std::size_t neighbours, const GreedyParameters& p,
                           float* action) {
   bool has_children = false;
@@ -56,7 +63,7 @@ inline void greedy_action(const float* observation, std::size_t neighbours, cons
   const double gx = observation[obs::kGoal], gy = observation[obs::kGoal + 1];
   const double distance = std::sqrt(gx * gx + gy * gy);
   const double velocity[2] = {observation[obs::kVelocity], observation[obs::kVelocity + 1]};
-  double desired_speed = std::min(static_cast<double>(p.v_max), kGreedyGain * distance);
+  double desired_speed = std::min(static_cast<double>(p.v_max), static_cast<double>(p.approach_gain) * distance);
   if (p.speed_lead > 0.0f) {
     desired_speed = std::min(desired_speed, std::hypot(velocity[0], velocity[1]) + static_cast<double>(p.speed_lead));
   }

@@ -10,6 +10,7 @@
 //   float action[3];
 //   policy.act(observation, action);  // observation: policy.observation_size() floats
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -45,8 +46,9 @@ inline const char* describe(Status s) {
 
 inline constexpr char kMagic[4] = {'F', 'F', 'R', 'P'};
 /// Version 2 added the base controller, version 3 the greedy law's loaded gain, version 4
-/// its speed lead; files of versions 1 (no base), 2 (gain 1) and 3 (no lead) are still read.
-inline constexpr std::uint32_t kVersion = 4;
+/// its speed lead, version 5 its approach gain; older files are still read, the constants
+/// they lack being the law's own (no base in version 1).
+inline constexpr std::uint32_t kVersion = 5;
 /// Sizes beyond these are refused as corrupt before anything is allocated.
 inline constexpr std::uint32_t kMaxWidth = 1u << 16;
 inline constexpr std::uint32_t kMaxLayers = 16;
@@ -121,10 +123,16 @@ struct Reader {
   }
 };
 
+/// The greedy constants in file order; a file of version v >= 2 holds the first v + 3.
+inline std::array<float*, 8> greedy_fields(GreedyParameters& g) {
+  return {&g.v_max,          &g.mass,        &g.linear_damping, &g.f_max,
+          &g.touch_distance, &g.loaded_gain, &g.speed_lead,     &g.approach_gain};
+}
+
 }  // namespace detail
 
 /// The file's bytes for `data`: magic, version, the eight sizes, the base (and with the
-/// greedy base its seven constants), the module count, the coordination values, each
+/// greedy base its eight constants), the module count, the coordination values, each
 /// layer's weights and biases, then the checksum of all before.
 inline std::vector<unsigned char> serialize(const PolicyData& data) {
   std::vector<unsigned char> out(kMagic, kMagic + 4);
@@ -135,8 +143,10 @@ inline std::vector<unsigned char> serialize(const PolicyData& data) {
   }
   detail::put_u32(out, data.base);
   if (data.base == 1) {
-    detail::put_floats(out, {data.greedy.v_max, data.greedy.mass, data.greedy.linear_damping, data.greedy.f_max,
-                             data.greedy.touch_distance, data.greedy.loaded_gain, data.greedy.speed_lead});
+    GreedyParameters greedy = data.greedy;
+    std::vector<float> constants;
+    for (const float* constant : detail::greedy_fields(greedy)) constants.push_back(*constant);
+    detail::put_floats(out, constants);
   }
   detail::put_u32(out, static_cast<std::uint32_t>(data.coordination.size()));
   detail::put_floats(out, data.coordination);
@@ -163,9 +173,10 @@ inline Status parse(const unsigned char* bytes, std::size_t size, PolicyData& da
   if (data.base > 1) return in.short_read ? Status::truncated : Status::corrupt;
   if (data.base == 1) {
     std::vector<float> constants;
-    if (!in.floats(constants, version >= 4 ? 7 : version >= 3 ? 6 : 5)) return Status::truncated;
-    data.greedy = {constants[0], constants[1], constants[2], constants[3], constants[4],
-                   version >= 3 ? constants[5] : 1.0f, version >= 4 ? constants[6] : 0.0f};
+    if (!in.floats(constants, version + 3)) return Status::truncated;
+    data.greedy = {};
+    const auto fields = detail::greedy_fields(data.greedy);
+    for (std::size_t k = 0; k < constants.size(); ++k) *fields[k] = constants[k];
   }
   const std::uint32_t modules = in.u32();
   if (in.short_read) return Status::truncated;
@@ -177,7 +188,8 @@ inline Status parse(const unsigned char* bytes, std::size_t size, PolicyData& da
       (data.base == 1 && (data.action_size != 3 || data.own_size != obs::kOwnSize ||
                           data.neighbour_size != obs::kNeighbourSize || !(data.greedy.f_max > 0.0f) ||
                           !(data.greedy.loaded_gain > 0.0f && data.greedy.loaded_gain <= 1.0f) ||
-                          !(data.greedy.speed_lead >= 0.0f && data.greedy.speed_lead <= 1e3f)))) {
+                          !(data.greedy.speed_lead >= 0.0f && data.greedy.speed_lead <= 1e3f) ||
+                          !(data.greedy.approach_gain > 0.0f && data.greedy.approach_gain <= 1e3f)))) {
     return Status::corrupt;
   }
   if (!in.floats(data.coordination, modules)) return Status::truncated;

@@ -18,6 +18,7 @@ struct LearnSettingsFields {
     visit("learn", "base", l.base);
     visit("learn", "base_loaded_gain", l.base_loaded_gain);
     visit("learn", "base_speed_lead", l.base_speed_lead);
+    visit("learn", "base_approach_gain", l.base_approach_gain);
     visit("learn", "steps", l.steps);
     visit("learn", "worlds", l.worlds);
     visit("learn", "env_threads", l.env_threads);
@@ -75,8 +76,11 @@ void validate(const LearnSettings& s) {
           s.base_loaded_gain);
   require(s.base_speed_lead >= 0 && s.base_speed_lead <= 1e3, "base_speed_lead", "must be in [0, 1000] m/s",
           s.base_speed_lead);
+  require(s.base_approach_gain > 0 && s.base_approach_gain <= 1e3, "base_approach_gain", "must be in (0, 1000] 1/s",
+          s.base_approach_gain);
   for (const auto& [key, departs] : {std::pair{"base_loaded_gain", s.base_loaded_gain != 1.0},
-                                     std::pair{"base_speed_lead", s.base_speed_lead != 0.0}}) {
+                                     std::pair{"base_speed_lead", s.base_speed_lead != 0.0},
+                                     std::pair{"base_approach_gain", s.base_approach_gain != deploy::kGreedyGain}}) {
     if (departs && s.base != BaseController::greedy) {
       throw Error(std::string("setting 'learn.") + key + "' tunes the greedy base and needs learn.base = greedy (it is " +
                   name_of(s.base) + ")");
@@ -135,7 +139,9 @@ RunSettings run_settings_from_json(const nlohmann::json& j) {
   return s;
 }
 
-BaseTuning base_tuning(const LearnSettings& s) { return {s.base_loaded_gain, s.base_speed_lead}; }
+BaseTuning base_tuning(const LearnSettings& s) {
+  return {s.base_loaded_gain, s.base_speed_lead, s.base_approach_gain};
+}
 
 nlohmann::json with_settings_added_since(nlohmann::json j) {
   struct Added {

@@ -45,6 +45,10 @@ struct LearnSettings {
   /// own speed, >= 0; 0 is the greedy law. Above 0 every module starts from rest with a
   /// softer pull (docs/learning.md, round 13 of docs/results.md).
   double base_speed_lead = 0.0;
+  /// With learn.base = greedy: 1/s, the base's desired speed per metre of distance near the
+  /// goal, in (0, 1000]; 2 is the greedy law. Above it a module slows down later and settles
+  /// sooner (docs/learning.md, round 15 of docs/results.md).
+  double base_approach_gain = deploy::kGreedyGain;
   double alpha = 0.0;         ///< the frozen alpha of fixed-alpha, in [-1, 1]
   std::int64_t steps = 2'000'000;  ///< budget in agent-steps
   int worlds = 16;            ///< environments stepped together
@@ -112,7 +116,8 @@ struct RunSettings {
 
 /// Throws Error naming the first setting out of range or unknown.
 void validate(const LearnSettings& s);
-/// The greedy base's tuning these settings name (learn.base_loaded_gain, base_speed_lead).
+/// The greedy base's tuning these settings name (learn.base_loaded_gain, base_speed_lead,
+/// base_approach_gain).
 BaseTuning base_tuning(const LearnSettings& s);
 /// {"world": ..., ..., "learn": {...}}: the environment's sections plus "learn".
 nlohmann::json run_settings_to_json(const RunSettings& s);
