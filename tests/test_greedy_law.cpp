@@ -137,6 +137,28 @@ TEST(GreedyLaw, WithASpeedLeadTheDesiredSpeedLeadsTheModulesOwnByAtMostIt) {
   EXPECT_EQ(a[2], 0.0f) << "the link is the law's";
 }
 
+TEST(GreedyLaw, TheApproachGainSetsTheDesiredSpeedNearTheGoal) {
+  deploy::GreedyParameters p;
+  EXPECT_EQ(p.approach_gain, 2.0f) << "the greedy law's own";
+  p.approach_gain = 3.0f;
+  std::vector<float> a(3);
+  auto o = observation(0.0f, 0.25f, 0.0f, 0.0f);
+  deploy::greedy_action(o.data(), kSlots, p, a.data());
+  // At rest 0.25 m from the goal: desired 3 x 0.25 = 0.75 instead of 0.5; force = 6 x 0.75.
+  EXPECT_FLOAT_EQ(a[0], 0.0f);
+  EXPECT_NEAR(a[1], 4.5 / 6.07, 1e-6);
+  o[obs::kGoal + 1] = 0.4f;
+  o[obs::kVelocity + 1] = 0.5f;
+  deploy::greedy_action(o.data(), kSlots, p, a.data());
+  // 3 x 0.4 is above v_max, so desired 1: force = 2 + 4 (1 - 0.5) = 4 (the law's 2 x 0.4 = 0.8: 3.2).
+  EXPECT_NEAR(a[1], 4.0 / 6.07, 1e-6);
+  p.speed_lead = 0.2f;
+  deploy::greedy_action(o.data(), kSlots, p, a.data());
+  // The lead still caps it: desired 0.5 + 0.2 = 0.7, force = 1.4 + 0.8 = 2.2.
+  EXPECT_NEAR(a[1], 2.2 / 6.07, 1e-6);
+  EXPECT_EQ(a[2], 0.0f) << "the link is the law's";
+}
+
 TEST(GreedyLaw, TheResidualActionIsTheClippedSumWithTheCorrection) {
   const auto o = observation(2.0f, 0.0f, 0.0f, 0.0f);  // greedy: (6/6.07, 0, 0)
   const float correction[3] = {0.5f, -0.25f, 0.7f};
@@ -157,9 +179,11 @@ TEST(GreedyLaw, ParametersComeFromTheWorldSettings) {
   EXPECT_FLOAT_EQ(p.f_max, static_cast<float>(w.f_max));
   EXPECT_EQ(p.loaded_gain, 1.0f) << "the greedy controller is the plain law";
   EXPECT_EQ(p.speed_lead, 0.0f);
-  const deploy::GreedyParameters tuned = greedy_parameters(w, {0.4, 0.5});
+  EXPECT_EQ(p.approach_gain, static_cast<float>(deploy::kGreedyGain));
+  const deploy::GreedyParameters tuned = greedy_parameters(w, {0.4, 0.5, 3.0});
   EXPECT_FLOAT_EQ(tuned.loaded_gain, 0.4f);
   EXPECT_FLOAT_EQ(tuned.speed_lead, 0.5f);
+  EXPECT_FLOAT_EQ(tuned.approach_gain, 3.0f);
 }
 
 TEST(GreedyLaw, ActionMapWithoutABaseOnlyClips) {

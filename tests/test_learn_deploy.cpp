@@ -186,7 +186,7 @@ std::vector<unsigned char> as_older_version(const std::vector<unsigned char>& cu
                                             std::size_t constants) {
   constexpr std::size_t kConstantsAt = 4 + 4 + 8 * 4 + 4;
   std::vector<unsigned char> old(current.begin(), current.begin() + kConstantsAt + 4 * constants);
-  old.insert(old.end(), current.begin() + kConstantsAt + 4 * 7, current.end() - 8);
+  old.insert(old.end(), current.begin() + kConstantsAt + 4 * (deploy::kVersion + 3), current.end() - 8);
   old[4] = version;
   const std::uint64_t sum = deploy::detail::checksum(old.data(), old.size());
   for (int b = 0; b < 8; ++b) old.push_back(static_cast<unsigned char>(sum >> (8 * b)));
@@ -199,34 +199,35 @@ TEST(Deploy, TheBaseTuningRoundTripsAndOlderFilesActWithTheGreedyLawsOwn) {
   ASSERT_EQ(data.base, 1u);
   EXPECT_EQ(data.greedy.loaded_gain, 1.0f);
   EXPECT_EQ(data.greedy.speed_lead, 0.0f);
+  EXPECT_EQ(data.greedy.approach_gain, 2.0f);
   const std::vector<unsigned char> plain = deploy::serialize(data);
   data.greedy.loaded_gain = 0.4f;
   data.greedy.speed_lead = 0.5f;
+  data.greedy.approach_gain = 3.0f;
   const std::vector<unsigned char> gentle = deploy::serialize(data);
   deploy::PolicyData read;
   ASSERT_EQ(deploy::parse(gentle.data(), gentle.size(), read), deploy::Status::ok);
   EXPECT_EQ(read.greedy.loaded_gain, 0.4f);
   EXPECT_EQ(read.greedy.speed_lead, 0.5f);
+  EXPECT_EQ(read.greedy.approach_gain, 3.0f);
 
-  // Version 2 had five greedy constants, version 3 six (the gain).
-  const std::vector<unsigned char> v2 = as_older_version(plain, 2, 5), v3 = as_older_version(plain, 3, 6);
-  for (const auto* old : {&v2, &v3}) {
-    ASSERT_EQ(deploy::parse(old->data(), old->size(), read), deploy::Status::ok);
+  // Version 2 had five greedy constants, version 3 six (the gain), version 4 seven (the lead).
+  const std::vector<std::vector<unsigned char>> older = {as_older_version(plain, 2, 5), as_older_version(plain, 3, 6),
+                                                         as_older_version(plain, 4, 7)};
+  std::vector<float> observation(static_cast<std::size_t>(loaded(plain).observation_size()), 0.0f), a(3), b(3);
+  observation[obs::kGoal] = 0.3f;
+  observation[obs::kOwnSize + obs::kSlotIsChild] = 1.0f;
+  loaded(plain).act(observation.data(), a.data());
+  for (const auto& old : older) {
+    ASSERT_EQ(deploy::parse(old.data(), old.size(), read), deploy::Status::ok) << int(old[4]);
     EXPECT_EQ(read.greedy.loaded_gain, 1.0f);
     EXPECT_EQ(read.greedy.speed_lead, 0.0f);
+    EXPECT_EQ(read.greedy.approach_gain, 2.0f);
+    loaded(old).act(observation.data(), b.data());
+    EXPECT_EQ(a, b) << "version " << int(old[4]) << " acts as today's file with the law's own constants";
   }
-
-  const deploy::Policy now = loaded(plain), before = loaded(v2), last = loaded(v3), soft = loaded(gentle);
-  std::vector<float> observation(static_cast<std::size_t>(now.observation_size()), 0.0f), a(3), b(3), c(3), d(3);
-  observation[obs::kGoal] = 2.0f;
-  observation[obs::kOwnSize + obs::kSlotIsChild] = 1.0f;
-  now.act(observation.data(), a.data());
-  before.act(observation.data(), b.data());
-  last.act(observation.data(), c.data());
-  soft.act(observation.data(), d.data());
-  EXPECT_EQ(a, b);
-  EXPECT_EQ(a, c);
-  EXPECT_NE(a[0], d[0]) << "a module holding a child drives more softly under the tuning";
+  loaded(gentle).act(observation.data(), b.data());
+  EXPECT_NE(a[0], b[0]) << "a module holding a child drives otherwise under the tuning";
 
   data.greedy.loaded_gain = 0.0f;
   const std::vector<unsigned char> stalled = deploy::serialize(data);
@@ -235,6 +236,10 @@ TEST(Deploy, TheBaseTuningRoundTripsAndOlderFilesActWithTheGreedyLawsOwn) {
   data.greedy.speed_lead = -0.5f;
   const std::vector<unsigned char> backwards = deploy::serialize(data);
   EXPECT_EQ(deploy::parse(backwards.data(), backwards.size(), read), deploy::Status::corrupt);
+  data.greedy.speed_lead = 0.0f;
+  data.greedy.approach_gain = 0.0f;
+  const std::vector<unsigned char> unapproaching = deploy::serialize(data);
+  EXPECT_EQ(deploy::parse(unapproaching.data(), unapproaching.size(), read), deploy::Status::corrupt);
 }
 
 }  // namespace

@@ -235,21 +235,23 @@ TEST(Residual, AnUntrainedPolicyOnAGentlerBaseActsAsTheLawWithThatTuning) {
   RunSettings s = tiny("appo", "greedy", 12);
   s.learn.base_loaded_gain = 0.4;
   s.learn.base_speed_lead = 0.5;
+  s.learn.base_approach_gain = 3.0;
   const fs::path dir = untrained(s, "untrained_gentle");
   PolicyController policy(dir.string(), true, 0);
   EXPECT_EQ(policy.settings().learn.base_loaded_gain, 0.4) << "the gain is read back from the run";
   EXPECT_EQ(policy.settings().learn.base_speed_lead, 0.5) << "and the lead";
+  EXPECT_EQ(policy.settings().learn.base_approach_gain, 3.0) << "and the approach gain";
   deploy::Policy exported;
   const std::vector<unsigned char> bytes = deploy::serialize(export_policy(policy, 0));
   ASSERT_EQ(exported.load(bytes.data(), bytes.size()), deploy::Status::ok);
 
   auto task = std::make_shared<const Task>(make_task(s.env.task, s.env.world.radius));
   Env env(task, s.env);
-  const deploy::GreedyParameters gentle = greedy_parameters(s.env.world, {0.4, 0.5}),
+  const deploy::GreedyParameters gentle = greedy_parameters(s.env.world, {0.4, 0.5, 3.0}),
                                  plain = greedy_parameters(s.env.world);
   std::vector<float> actions(static_cast<std::size_t>(env.size()) * Env::kActionSize), law(Env::kActionSize),
       greedy(Env::kActionSize), on_board(Env::kActionSize);
-  long differing = 0, softer = 0;
+  long differing = 0, softer = 0, harder = 0;
   EpisodeHooks hooks;
   hooks.before_step = [&](const Env& e, std::span<const float> chosen) {
     const std::size_t o = static_cast<std::size_t>(e.observation_size());
@@ -262,12 +264,14 @@ TEST(Residual, AnUntrainedPolicyOnAGentlerBaseActsAsTheLawWithThatTuning) {
         const std::size_t k = static_cast<std::size_t>(i) * Env::kActionSize + c;
         differing += chosen[k] != law[c] || on_board[c] != law[c];
         softer += std::abs(law[c]) < std::abs(greedy[c]);
+        harder += std::abs(law[c]) > std::abs(greedy[c]);
       }
     }
   };
   run_episode(env, policy, 1, actions, hooks);
   EXPECT_EQ(differing, 0);
   EXPECT_GT(softer, 0) << "modules start and drive more softly than under the greedy law";
+  EXPECT_GT(harder, 0) << "and near the goal, under the approach gain, harder";
   fs::remove_all(dir);
 }
 
@@ -282,11 +286,20 @@ TEST(Residual, ABaseTuningOutsideItsRangeOrWithoutAGreedyBaseIsRefused) {
     s.learn.base_speed_lead = lead;
     EXPECT_THAT(error_of([&] { validate(s.learn); }), HasSubstr("learn.base_speed_lead")) << lead;
   }
+  s.learn.base_speed_lead = 0.0;
+  for (const double approach : {0.0, -1.0, 2e3, std::nan("")}) {
+    s.learn.base_approach_gain = approach;
+    EXPECT_THAT(error_of([&] { validate(s.learn); }), HasSubstr("learn.base_approach_gain")) << approach;
+  }
   s.learn.base_speed_lead = 0.5;
+  s.learn.base_approach_gain = 3.0;
   EXPECT_NO_THROW(validate(s.learn));
   s.learn.base = BaseController::none;
   EXPECT_THAT(error_of([&] { validate(s.learn); }), HasSubstr("learn.base_speed_lead")) << "a speed lead without a base";
   s.learn.base_speed_lead = 0.0;
+  EXPECT_THAT(error_of([&] { validate(s.learn); }), HasSubstr("learn.base_approach_gain"))
+      << "an approach gain without a base";
+  s.learn.base_approach_gain = 2.0;
   s.learn.base_loaded_gain = 0.4;
   const std::string without_base = error_of([&] { validate(s.learn); });
   EXPECT_THAT(without_base, HasSubstr("learn.base_loaded_gain")) << "a loaded gain without a base";
