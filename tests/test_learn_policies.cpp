@@ -24,6 +24,7 @@ struct Shipped {
   double break_cost;        ///< reward.c_b it was trained with (docs/results.md: rounds 7, 10 and 11)
   double away_cost;         ///< reward.c_a it was trained with (rounds 6 and 7)
   double loaded_gain = 1.0; ///< learn.base_loaded_gain it was trained with (round 12)
+  double approach_gain = 2.0;  ///< learn.base_approach_gain it was trained with (round 15)
 };
 
 class ShippedPolicy : public ::testing::TestWithParam<Shipped> {};
@@ -43,16 +44,18 @@ TEST_P(ShippedPolicy, LoadsAndReachesItsCongruence) {
   EXPECT_EQ(policy.settings().env.reward.c_b, shipped.break_cost);
   EXPECT_EQ(policy.settings().env.reward.c_a, shipped.away_cost);
   EXPECT_EQ(policy.settings().learn.base_loaded_gain, shipped.loaded_gain);
+  EXPECT_EQ(policy.settings().learn.base_approach_gain, shipped.approach_gain);
   auto task = std::make_shared<const Task>(make_task(s.task, s.world.radius));
   const RolloutResult r = run_rollout(task, s, policy, {.episodes = 5, .seed = 11, .record = false}, false);
   EXPECT_GE(r.summary.congruence.mean, shipped.congruence_floor);
 }
 
-// The seed-1 APPO runs of rounds 11 (N = 12, 20 and 32) and 12 (N = 64, with the loaded gain
-// 0.4) of the controller study (docs/results.md), trained on the corrected greedy law; every
-// one gave MC 100 on these 5 episodes when it was shipped, but appo-r2a-n32 (97.9),
-// appo-r2phi-n32 (92.3; greedy's MC on r2phi at N = 32 is 92.0) and the N = 64 r2a and r2phi
-// ones (96.3 and 82.2; greedy's MC there is 92.6 and 88.5).
+// The seed-1 APPO runs of rounds 11 (N = 12, 20 and 32), 12 (N = 64 r2t and r2a, with the
+// loaded gain 0.4) and 15 (N = 64 r2phi, with the approach gain 3) of the controller study
+// (docs/results.md), trained on the corrected greedy law; every one gave MC 100 on these 5
+// episodes when it was shipped, but appo-r2a-n32 (97.9), appo-r2phi-n32 (92.3; greedy's MC on
+// r2phi at N = 32 is 92.0) and the N = 64 r2a and r2phi ones (96.3 and 95.3; greedy's MC there
+// is 92.6 and 88.5).
 INSTANTIATE_TEST_SUITE_P(Tasks, ShippedPolicy,
                          ::testing::Values(Shipped{"appo-r2t", "r2t", 12, 99.0, 3.0, 0.05},
                                            Shipped{"appo-r2a", "r2a", 12, 99.0, 3.0, 0.05},
@@ -65,7 +68,7 @@ INSTANTIATE_TEST_SUITE_P(Tasks, ShippedPolicy,
                                            Shipped{"appo-r2phi-n32", "r2phi", 32, 91.0, 3.0, 0.05},
                                            Shipped{"appo-r2t-n64", "r2t", 64, 98.0, 3.0, 0.05, 0.4},
                                            Shipped{"appo-r2a-n64", "r2a", 64, 90.0, 3.0, 0.05, 0.4},
-                                           Shipped{"appo-r2phi-n64", "r2phi", 64, 80.0, 3.0, 0.05, 0.4}),
+                                           Shipped{"appo-r2phi-n64", "r2phi", 64, 93.0, 3.0, 0.05, 1.0, 3.0}),
                          [](const ::testing::TestParamInfo<Shipped>& param) {
                            std::string name = param.param.folder;
                            std::replace(name.begin(), name.end(), '-', '_');
