@@ -51,11 +51,11 @@ TEST_P(ShippedPolicy, LoadsAndReachesItsCongruence) {
 }
 
 // The seed-1 APPO runs of rounds 11 (N = 12, 20 and 32), 12 (N = 64 r2t and r2a, with the
-// loaded gain 0.4) and 15 (N = 64 r2phi, with the approach gain 3) of the controller study
-// (docs/results.md), trained on the corrected greedy law; every one gave MC 100 on these 5
-// episodes when it was shipped, but appo-r2a-n32 (97.9), appo-r2phi-n32 (92.3; greedy's MC on
-// r2phi at N = 32 is 92.0) and the N = 64 r2a and r2phi ones (96.3 and 95.3; greedy's MC there
-// is 92.6 and 88.5).
+// loaded gain 0.4), 15 (N = 64 r2phi) and 16 (N = 32 r2a), the last two with the approach
+// gain 3, of the controller study (docs/results.md), trained on the corrected greedy law;
+// every one gave MC 100 on these 5 episodes when it was shipped, but appo-r2phi-n32 (92.3;
+// greedy's MC on r2phi at N = 32 is 92.0) and the N = 64 r2a and r2phi ones (96.3 and 95.3;
+// greedy's MC there is 92.6 and 88.5).
 INSTANTIATE_TEST_SUITE_P(Tasks, ShippedPolicy,
                          ::testing::Values(Shipped{"appo-r2t", "r2t", 12, 99.0, 3.0, 0.05},
                                            Shipped{"appo-r2a", "r2a", 12, 99.0, 3.0, 0.05},
@@ -64,7 +64,7 @@ INSTANTIATE_TEST_SUITE_P(Tasks, ShippedPolicy,
                                            Shipped{"appo-r2a-n20", "r2a", 20, 99.0, 3.0, 0.05},
                                            Shipped{"appo-r2phi-n20", "r2phi", 20, 99.0, 3.0, 0.05},
                                            Shipped{"appo-r2t-n32", "r2t", 32, 99.0, 3.0, 0.05},
-                                           Shipped{"appo-r2a-n32", "r2a", 32, 95.0, 3.0, 0.05},
+                                           Shipped{"appo-r2a-n32", "r2a", 32, 98.0, 3.0, 0.05, 1.0, 3.0},
                                            Shipped{"appo-r2phi-n32", "r2phi", 32, 91.0, 3.0, 0.05},
                                            Shipped{"appo-r2t-n64", "r2t", 64, 98.0, 3.0, 0.05, 0.4},
                                            Shipped{"appo-r2a-n64", "r2a", 64, 90.0, 3.0, 0.05, 0.4},
