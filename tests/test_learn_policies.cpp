@@ -24,7 +24,7 @@ struct Shipped {
   double break_cost;        ///< reward.c_b it was trained with (docs/results.md: rounds 7, 10 and 11)
   double away_cost;         ///< reward.c_a it was trained with (rounds 6 and 7)
   double loaded_gain = 1.0; ///< learn.base_loaded_gain it was trained with (round 12)
-  double approach_gain = 2.0;  ///< learn.base_approach_gain it was trained with (round 15)
+  double approach_gain = 2.0; ///< learn.base_approach_gain it was trained with (rounds 15, 16)
 };
 
 class ShippedPolicy : public ::testing::TestWithParam<Shipped> {};

@@ -123,10 +123,12 @@ struct Reader {
   }
 };
 
-/// The greedy constants in file order; a file of version v >= 2 holds the first v + 3.
-inline std::array<float*, 8> greedy_fields(GreedyParameters& g) {
-  return {&g.v_max,          &g.mass,        &g.linear_damping, &g.f_max,
-          &g.touch_distance, &g.loaded_gain, &g.speed_lead,     &g.approach_gain};
+/// The greedy constants of `g` (a GreedyParameters, const or not) in file order; a file of
+/// version v >= 2 holds the first v + 3.
+template <class Parameters>
+inline auto greedy_fields(Parameters& g) {
+  return std::array{&g.v_max,          &g.mass,        &g.linear_damping, &g.f_max,
+                    &g.touch_distance, &g.loaded_gain, &g.speed_lead,     &g.approach_gain};
 }
 
 }  // namespace detail
@@ -143,9 +145,8 @@ inline std::vector<unsigned char> serialize(const PolicyData& data) {
   }
   detail::put_u32(out, data.base);
   if (data.base == 1) {
-    GreedyParameters greedy = data.greedy;
     std::vector<float> constants;
-    for (const float* constant : detail::greedy_fields(greedy)) constants.push_back(*constant);
+    for (const float* constant : detail::greedy_fields(data.greedy)) constants.push_back(*constant);
     detail::put_floats(out, constants);
   }
   detail::put_u32(out, static_cast<std::uint32_t>(data.coordination.size()));
