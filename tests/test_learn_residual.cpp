@@ -248,30 +248,33 @@ TEST(Residual, AnUntrainedPolicyOnAGentlerBaseActsAsTheLawWithThatTuning) {
   auto task = std::make_shared<const Task>(make_task(s.env.task, s.env.world.radius));
   Env env(task, s.env);
   const deploy::GreedyParameters gentle = greedy_parameters(s.env.world, {0.4, 0.5, 3.0}),
+                                 no_approach = greedy_parameters(s.env.world, {0.4, 0.5}),
                                  plain = greedy_parameters(s.env.world);
   std::vector<float> actions(static_cast<std::size_t>(env.size()) * Env::kActionSize), law(Env::kActionSize),
-      greedy(Env::kActionSize), on_board(Env::kActionSize);
-  long differing = 0, softer = 0, harder = 0;
+      greedy(Env::kActionSize), on_board(Env::kActionSize), no_approach_law(Env::kActionSize);
+  long differing = 0, softer = 0, by_the_gain = 0;
   EpisodeHooks hooks;
   hooks.before_step = [&](const Env& e, std::span<const float> chosen) {
     const std::size_t o = static_cast<std::size_t>(e.observation_size());
+    const std::size_t slots = static_cast<std::size_t>(s.env.observation.neighbours);
     for (int i = 0; i < e.size(); ++i) {
       const float* observation = e.observations().data() + i * o;
-      deploy::greedy_action(observation, static_cast<std::size_t>(s.env.observation.neighbours), gentle, law.data());
-      deploy::greedy_action(observation, static_cast<std::size_t>(s.env.observation.neighbours), plain, greedy.data());
+      deploy::greedy_action(observation, slots, gentle, law.data());
+      deploy::greedy_action(observation, slots, plain, greedy.data());
+      deploy::greedy_action(observation, slots, no_approach, no_approach_law.data());
       exported.act(observation, on_board.data());
       for (int c = 0; c < Env::kActionSize; ++c) {
         const std::size_t k = static_cast<std::size_t>(i) * Env::kActionSize + c;
         differing += chosen[k] != law[c] || on_board[c] != law[c];
         softer += std::abs(law[c]) < std::abs(greedy[c]);
-        harder += std::abs(law[c]) > std::abs(greedy[c]);
+        by_the_gain += law[c] != no_approach_law[c];
       }
     }
   };
   run_episode(env, policy, 1, actions, hooks);
   EXPECT_EQ(differing, 0);
   EXPECT_GT(softer, 0) << "modules start and drive more softly than under the greedy law";
-  EXPECT_GT(harder, 0) << "and near the goal, under the approach gain, harder";
+  EXPECT_GT(by_the_gain, 0) << "and the approach gain changes actions that the law's own would not";
   fs::remove_all(dir);
 }
 

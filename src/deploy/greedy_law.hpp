@@ -12,8 +12,8 @@
 
 namespace ffr::deploy {
 
-/// 1/s: the greedy law's desired speed falls linearly inside 1/kGreedyGain of the goal, so
-/// it stops there.
+/// 1/s: the greedy law's desired speed falls linearly inside v_max / kGreedyGain of the goal,
+/// so it stops there.
 inline constexpr double kGreedyGain = 2.0;
 /// 1/s: feedback on the velocity error.
 inline constexpr double kGreedyTracking = 4.0;
