@@ -58,7 +58,7 @@ def figure(row, metric):
     places = DECIMALS[metric]
     text = f"{float(row[metric]):.{places}f} ± {float(row[metric + '_sem']):.{places}f}"
     seed = row.get(metric + "_seed_sem")
-    return text + (f" [{float(seed):.1f}]" if seed else "")
+    return text + (f" [{float(seed):.{places}f}]" if seed else "")
 
 
 def read(path):

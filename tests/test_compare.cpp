@@ -98,27 +98,31 @@ TEST(Compare, PolicyRowsPoolEpisodesOverSeedsThenReuseEverything) {
   const std::string csv = compare_csv(first.rows);
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "task,method,MC,MC_sem,AT,AT_sem,CR,CR_sem,episodes,seeds,coordination,planning_cpu_seconds,makespan,solved,"
-            "MC_seed_sem,CR_seed_sem");
+            "MC_seed_sem,CR_seed_sem,AT_seed_sem");
   // Over two seeds the SEM of the per-seed means is half their difference.
-  std::vector<double> seed_mc, seed_cr;
+  std::vector<double> seed_mc, seed_cr, seed_at;
   for (const std::uint64_t seed : {1, 2}) {
     const fs::path file = fs::path(o.out) / "evaluations" / ("ippo1-r2t-s" + std::to_string(seed) + "-compare.json");
     ASSERT_TRUE(fs::exists(file)) << file;
     std::ifstream in(file);
     const nlohmann::json episodes = nlohmann::json::parse(in)["result"];
-    double mc = 0, cr = 0;
+    double mc = 0, cr = 0, at = 0;
     for (const auto& e : episodes) {
       mc += e["congruence"].get<double>() / static_cast<double>(episodes.size());
       cr += e["conflict_rate"].get<double>() / static_cast<double>(episodes.size());
+      at += e["average_time"].get<double>() / static_cast<double>(episodes.size());
     }
     seed_mc.push_back(mc);
     seed_cr.push_back(cr);
+    seed_at.push_back(at);
   }
   EXPECT_NEAR(first.rows[0].summary.congruence_seed_sem, std::abs(seed_mc[0] - seed_mc[1]) / 2, 1e-9);
   EXPECT_NEAR(first.rows[0].summary.conflict_rate_seed_sem, std::abs(seed_cr[0] - seed_cr[1]) / 2, 1e-9);
+  EXPECT_NEAR(first.rows[0].summary.average_time_seed_sem, std::abs(seed_at[0] - seed_at[1]) / 2, 1e-12);
+  EXPECT_NE(seed_at[0], seed_at[1]) << "two seeds that differ in AT, so the check above can fail";
   EXPECT_TRUE(std::isnan(first.rows[2].summary.congruence_seed_sem)) << "greedy has no training seeds";
   EXPECT_NE(csv.find("r2t,greedy,"), std::string::npos);
-  EXPECT_NE(csv.substr(csv.rfind("r2t,greedy,")).find(",,,,,,\n"), std::string::npos)
+  EXPECT_NE(csv.substr(csv.rfind("r2t,greedy,")).find(",,,,,,,\n"), std::string::npos)
       << "greedy's row leaves the coordination, planner and seed columns empty";
   EXPECT_NE(csv.find("r2t,ippo1,"), std::string::npos);
   for (const char* file : {"table.md", "table.csv", "manifest.json"}) EXPECT_TRUE(fs::exists(fs::path(o.out) / file)) << file;

@@ -80,7 +80,7 @@ std::vector<std::string> fields_of(const std::string& line) {
 }
 
 /// Every row has the header's columns: the first `text` free text, the rest finite numbers,
-/// except that the seed SEMs (where the header ends in them) are both empty in a row that
+/// except that the seed SEMs (where the header ends in them) are all empty in a row that
 /// pools no trained seeds.
 void expect_complete_csv(const std::string& csv, const std::string& header, std::size_t rows, int text = 0) {
   const std::vector<std::string> lines = lines_of(csv);
@@ -101,11 +101,17 @@ void expect_complete_csv(const std::string& csv, const std::string& header, std:
   }
 }
 
-/// The seed-SEM columns of CSV row `row`, or nullopt where they are empty.
+/// The MC and CR seed SEMs of CSV row `row`, found by the header's names, or nullopt where
+/// they are empty.
 std::optional<std::pair<double, double>> seed_sems_of(const std::string& csv, std::size_t row) {
-  const std::vector<std::string> fields = fields_of(lines_of(csv)[row]);
-  if (fields[fields.size() - 2].empty()) return std::nullopt;
-  return std::pair{std::stod(fields[fields.size() - 2]), std::stod(fields[fields.size() - 1])};
+  const std::vector<std::string> lines = lines_of(csv);
+  const std::vector<std::string> names = fields_of(lines[0]), fields = fields_of(lines[row]);
+  const auto column = [&](const char* name) {
+    return static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
+  };
+  const std::size_t mc = column("MC_seed_sem"), cr = column("CR_seed_sem");
+  if (mc >= fields.size() || cr >= fields.size() || fields[mc].empty()) return std::nullopt;
+  return std::pair{std::stod(fields[mc]), std::stod(fields[cr])};
 }
 
 void expect_plot(const fs::path& stem) {
@@ -119,7 +125,7 @@ void expect_plot(const fs::path& stem) {
 }
 
 const std::string kSweepHeader =
-    "policy,alpha,abs_alpha,seeds,episodes,MC,MC_sem,AT,AT_sem,CR,CR_sem,MC_seed_sem,CR_seed_sem";
+    "policy,alpha,abs_alpha,seeds,episodes,MC,MC_sem,AT,AT_sem,CR,CR_sem,MC_seed_sem,CR_seed_sem,AT_seed_sem";
 
 SweepOptions tiny_sweep(const fs::path& out, std::vector<double> alphas) {
   SweepOptions o;
@@ -459,7 +465,7 @@ PolicySource tiny_source(const fs::path& policies) {
 
 const std::string kGeneralizeHeader =
     "train_task,test_task,modules,on_task,controller,MC,MC_sem,AT,AT_sem,CR,CR_sem,episodes,seeds,MC_seed_sem,"
-    "CR_seed_sem";
+    "CR_seed_sem,AT_seed_sem";
 
 TEST(Generalize, TestsOnOtherTasksBesideTheOnTaskResult) {
   const fs::path policies = tiny_policies("generalize_policies");
@@ -613,7 +619,8 @@ TEST(Termination, FixedStepsAndTheDistributedPoint) {
   EXPECT_EQ(r.rows[3].termination, "distributed");
   EXPECT_LE(r.rows[3].summary.steps.mean, o.env.episode.t_max);
   expect_complete_csv(read_file(o.out + "/termination.csv"),
-                      "termination,steps,steps_sem,MC,MC_sem,AT,AT_sem,CR,CR_sem,episodes,seeds,MC_seed_sem,CR_seed_sem",
+                      "termination,steps,steps_sem,MC,MC_sem,AT,AT_sem,CR,CR_sem,episodes,seeds,MC_seed_sem,CR_seed_sem,"
+                      "AT_seed_sem",
                       4, 1);
   const TerminationResult again = run_termination(o, never, false);
   EXPECT_EQ(again.work.evaluated, 0);
@@ -657,7 +664,8 @@ TEST(Scale, OtherModuleCountsAndMidEpisodeChangesWithThePlannerReplanning) {
   EXPECT_GT(r.rows[3].summary.congruence.mean, 50) << "the planner plans again after a failure";
   EXPECT_GT(r.rows[5].summary.congruence.mean, 50) << "and after modules join";
   expect_complete_csv(read_file(o.out + "/scale.csv"),
-                      "modules,scenario,controller,MC,MC_sem,AT,AT_sem,CR,CR_sem,episodes,seeds,MC_seed_sem,CR_seed_sem",
+                      "modules,scenario,controller,MC,MC_sem,AT,AT_sem,CR,CR_sem,episodes,seeds,MC_seed_sem,CR_seed_sem,"
+                      "AT_seed_sem",
                       12, 3);
   const ScaleResult again = run_scale(o, never, false);
   EXPECT_EQ(again.work.evaluated, 0);

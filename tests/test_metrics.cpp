@@ -321,17 +321,19 @@ TEST(MeanSem, HandValues) {
   EXPECT_EQ(none.sem, 0.0);
 }
 
-EpisodeMetrics episode(double congruence, double conflict_rate) {
+EpisodeMetrics episode(double congruence, double conflict_rate, double average_time = 0) {
   EpisodeMetrics m;
   m.congruence = congruence;
   m.conflict_rate = conflict_rate;
+  m.average_time = average_time;
   return m;
 }
 
 TEST(SummarizeSeeds, PoolsEpisodesAndTakesTheSemOfThePerSeedMeans) {
-  // Seed means: MC 20, 40, 60 and CR 10, 10, 40.
-  const std::vector<std::vector<EpisodeMetrics>> per_seed{
-      {episode(10, 0), episode(30, 20)}, {episode(40, 10)}, {episode(50, 30), episode(60, 40), episode(70, 50)}};
+  // Seed means: MC 20, 40, 60, CR 10, 10, 40 and AT 1, 2, 3.
+  const std::vector<std::vector<EpisodeMetrics>> per_seed{{episode(10, 0, 0.5), episode(30, 20, 1.5)},
+                                                          {episode(40, 10, 2)},
+                                                          {episode(50, 30, 3), episode(60, 40, 2), episode(70, 50, 4)}};
   const MetricsSummary s = summarize_seeds(per_seed);
   EXPECT_EQ(s.seeds, 3);
   EXPECT_EQ(s.episodes, 6);
@@ -339,12 +341,14 @@ TEST(SummarizeSeeds, PoolsEpisodesAndTakesTheSemOfThePerSeedMeans) {
   // MC: s^2 = (400 + 0 + 400) / 2 = 400, SEM = 20 / sqrt(3). CR: mean 20, s^2 = (100 + 100 + 400) / 2.
   EXPECT_DOUBLE_EQ(s.congruence_seed_sem, 20.0 / std::sqrt(3.0));
   EXPECT_DOUBLE_EQ(s.conflict_rate_seed_sem, std::sqrt(300.0) / std::sqrt(3.0));
+  EXPECT_DOUBLE_EQ(s.average_time_seed_sem, 1.0 / std::sqrt(3.0)) << "AT: s^2 = (1 + 0 + 1) / 2";
 
   const MetricsSummary one = summarize_seeds({per_seed[2]});
   EXPECT_EQ(one.seeds, 1);
   EXPECT_DOUBLE_EQ(one.congruence.mean, 60.0);
   EXPECT_TRUE(std::isnan(one.congruence_seed_sem)) << "one policy has no seed SEM";
   EXPECT_TRUE(std::isnan(one.conflict_rate_seed_sem));
+  EXPECT_TRUE(std::isnan(one.average_time_seed_sem));
 }
 
 }  // namespace

@@ -65,3 +65,14 @@ def test_the_difference_of_two_tables_in_episode_and_seed_sems(tmp_path):
 def test_a_table_without_greedy_is_named(tmp_path):
     out = run(tmp_path, ["r2t,appo,100,0,0.9,0,2,1,20,1,0.1,,,,,\n"], "--modules", "12")
     assert out.returncode != 0 and "no greedy row for r2t" in out.stderr
+
+
+def test_a_table_with_the_seed_sem_of_at_prints_it_at_at_s_precision(tmp_path):
+    # Tables written since AT_seed_sem exists end in it; the older ones above do not.
+    table = tmp_path / "table.csv"
+    table.write_text(HEADER.rstrip("\n") + ",AT_seed_sem\n" + "r2t,appo,100,0,1.478,0.003,8.7,0.3,100,5,0.3,,,,0,0.6,0.014\n"
+                     + "r2t,greedy,100,0,1.490,0.002,22.2,0.7,20,1,,,,,,,\n")
+    out = subprocess.run([sys.executable, SCRIPT, str(table), "--modules", "64"], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.splitlines()[2] == ("| table | r2t | appo | 100.0 ± 0.0 [0.0] | 1.48 ± 0.00 [0.01] | 8.7 ± 0.3 [0.6] | "
+                                          "100.0 / 1.49 / 22.2 | met | met | met |")

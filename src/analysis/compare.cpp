@@ -195,7 +195,7 @@ std::string compare_markdown(const std::vector<CompareRow>& rows) {
 std::string compare_csv(const std::vector<CompareRow>& rows) {
   std::ostringstream out;
   out << "task,method,MC,MC_sem,AT,AT_sem,CR,CR_sem,episodes,seeds,coordination,planning_cpu_seconds,makespan,solved,"
-         "MC_seed_sem,CR_seed_sem\n";
+      << kSeedSemColumns << '\n';
   for (const CompareRow& r : rows) {
     const MetricsSummary& s = r.summary;
     out << r.task << ',' << r.method << ',' << csv_pair(s.congruence) << ',' << csv_pair(s.average_time) << ','

@@ -18,7 +18,8 @@ std::string csv_seed_sem(double sem) {
 }
 
 std::string csv_seed_sems(const MetricsSummary& s) {
-  return csv_seed_sem(s.congruence_seed_sem) + ',' + csv_seed_sem(s.conflict_rate_seed_sem);
+  return csv_seed_sem(s.congruence_seed_sem) + ',' + csv_seed_sem(s.conflict_rate_seed_sem) + ',' +
+         csv_seed_sem(s.average_time_seed_sem);
 }
 
 }  // namespace ffr

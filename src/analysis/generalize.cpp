@@ -222,7 +222,7 @@ GeneralizeResult run_generalize(const GeneralizeOptions& o, const std::atomic<bo
 std::string generalize_csv(const GeneralizeResult& result) {
   std::ostringstream out;
   out << "train_task,test_task,modules,on_task,controller,MC,MC_sem,AT,AT_sem,CR,CR_sem,episodes,seeds,"
-         "MC_seed_sem,CR_seed_sem\n";
+      << kSeedSemColumns << '\n';
   for (const GeneralizeRow& r : result.rows) {
     const MetricsSummary& s = r.summary;
     out << result.train_task << ',' << r.task << ',' << r.modules << ',' << (r.on_task ? 1 : 0) << ',' << r.controller

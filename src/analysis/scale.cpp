@@ -132,7 +132,7 @@ ScaleResult run_scale(const ScaleOptions& o, const std::atomic<bool>& stop, bool
 
 std::string scale_csv(const std::vector<ScaleRow>& rows) {
   std::ostringstream out;
-  out << "modules,scenario,controller,MC,MC_sem,AT,AT_sem,CR,CR_sem,episodes,seeds,MC_seed_sem,CR_seed_sem\n";
+  out << "modules,scenario,controller,MC,MC_sem,AT,AT_sem,CR,CR_sem,episodes,seeds," << kSeedSemColumns << '\n';
   for (const ScaleRow& r : rows) {
     const MetricsSummary& s = r.summary;
     out << r.modules << ',' << r.scenario << ',' << r.controller << ',' << csv_pair(s.congruence) << ','

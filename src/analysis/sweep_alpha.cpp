@@ -147,7 +147,7 @@ SweepResult run_sweep_alpha(const SweepOptions& o, const std::atomic<bool>& stop
 
 std::string sweep_csv(const SweepResult& result) {
   std::ostringstream out;
-  out << "policy,alpha,abs_alpha,seeds,episodes,MC,MC_sem,AT,AT_sem,CR,CR_sem,MC_seed_sem,CR_seed_sem\n";
+  out << "policy,alpha,abs_alpha,seeds,episodes,MC,MC_sem,AT,AT_sem,CR,CR_sem," << kSeedSemColumns << '\n';
   const auto row = [&](const std::string& policy, const std::string& alpha, const std::string& abs_alpha,
                        const MetricsSummary& s) {
     out << policy << ',' << alpha << ',' << abs_alpha << ',' << s.seeds << ',' << s.episodes << ','

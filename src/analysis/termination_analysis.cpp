@@ -102,7 +102,7 @@ TerminationResult run_termination(const TerminationOptions& o, const std::atomic
 
 std::string termination_csv(const std::vector<TerminationRow>& rows) {
   std::ostringstream out;
-  out << "termination,steps,steps_sem,MC,MC_sem,AT,AT_sem,CR,CR_sem,episodes,seeds,MC_seed_sem,CR_seed_sem\n";
+  out << "termination,steps,steps_sem,MC,MC_sem,AT,AT_sem,CR,CR_sem,episodes,seeds," << kSeedSemColumns << '\n';
   for (const TerminationRow& r : rows) {
     const MetricsSummary& s = r.summary;
     out << r.termination << ',' << csv_pair(s.steps) << ',' << csv_pair(s.congruence) << ',' << csv_pair(s.average_time)

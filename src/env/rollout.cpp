@@ -36,15 +36,17 @@ MetricsSummary summarize(const std::vector<EpisodeMetrics>& episodes, int seeds)
 
 MetricsSummary summarize_seeds(const std::vector<std::vector<EpisodeMetrics>>& per_seed) {
   std::vector<EpisodeMetrics> episodes;
-  std::vector<double> seed_congruence, seed_conflict_rate;
+  std::vector<double> seed_congruence, seed_conflict_rate, seed_average_time;
   for (const std::vector<EpisodeMetrics>& own : per_seed) {
     seed_congruence.push_back(field_mean_sem(own, &EpisodeMetrics::congruence).mean);
     seed_conflict_rate.push_back(field_mean_sem(own, &EpisodeMetrics::conflict_rate).mean);
+    seed_average_time.push_back(field_mean_sem(own, &EpisodeMetrics::average_time).mean);
     episodes.insert(episodes.end(), own.begin(), own.end());
   }
   MetricsSummary s = summarize(episodes, static_cast<int>(per_seed.size()));
   s.congruence_seed_sem = seed_sem(seed_congruence);
   s.conflict_rate_seed_sem = seed_sem(seed_conflict_rate);
+  s.average_time_seed_sem = seed_sem(seed_average_time);
   return s;
 }
 
@@ -55,6 +57,7 @@ nlohmann::json summary_to_json(const MetricsSummary& s) {
   if (!std::isnan(s.congruence_seed_sem)) {
     j["MC_seed_sem"] = s.congruence_seed_sem;
     j["CR_seed_sem"] = s.conflict_rate_seed_sem;
+    j["AT_seed_sem"] = s.average_time_seed_sem;
   }
   return j;
 }

@@ -24,11 +24,12 @@ struct MetricsSummary {
   int episodes = 0;
   int seeds = 0;
   /// Where the summary pools the episodes of several trained policies: the SEM of the
-  /// policies' own mean MC and CR (one value per training seed), NaN otherwise. A policy's
+  /// policies' own mean MC, CR and AT (one value per training seed), NaN otherwise. A policy's
   /// episodes share its training run, so the episode SEM above understates how much a
   /// mean would move with other seeds; compare methods with these.
   double congruence_seed_sem = std::numeric_limits<double>::quiet_NaN();
   double conflict_rate_seed_sem = std::numeric_limits<double>::quiet_NaN();
+  double average_time_seed_sem = std::numeric_limits<double>::quiet_NaN();
 };
 MetricsSummary summarize(const std::vector<EpisodeMetrics>& episodes, int seeds);
 /// The episodes of several trained policies (one list per training seed) pooled, with the
