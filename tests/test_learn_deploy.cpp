@@ -211,9 +211,10 @@ TEST(Deploy, TheBaseTuningRoundTripsAndOlderFilesActWithTheGreedyLawsOwn) {
   EXPECT_EQ(read.greedy.speed_lead, 0.5f);
   EXPECT_EQ(read.greedy.approach_gain, 3.0f);
 
-  // Version 2 had five greedy constants, version 3 six (the gain), version 4 seven (the lead).
+  // Version 2 had five greedy constants, version 3 six (the gain), version 4 seven (the lead),
+  // version 5 eight (the approach gain).
   const std::vector<std::vector<unsigned char>> older = {as_older_version(plain, 2, 5), as_older_version(plain, 3, 6),
-                                                         as_older_version(plain, 4, 7)};
+                                                         as_older_version(plain, 4, 7), as_older_version(plain, 5, 8)};
   std::vector<float> observation(static_cast<std::size_t>(loaded(plain).observation_size()), 0.0f), a(3), b(3);
   observation[obs::kGoal] = 0.3f;
   observation[obs::kOwnSize + obs::kSlotIsChild] = 1.0f;

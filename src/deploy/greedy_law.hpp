@@ -39,7 +39,40 @@ struct GreedyParameters {
   /// (learn.base_approach_gain): above the law's, a module keeps its speed closer to the
   /// goal and settles there sooner.
   float approach_gain = static_cast<float>(kGreedyGain);
+  /// m/s, >= 0; 0 is the greedy law itself. Above 0 the desired velocity closes on each
+  /// sensed module it is not linked to at most this fast at the touching distance, plus
+  /// kGuardSlope x the gap beyond it (learn.base_closing_cap), so a module slows down
+  /// before it hits: a collision is a contact closing faster than 0.5 v_max (SPEC §5).
+  float closing_cap = 0.0f;
 };
+
+/// 1/s: how fast the closing-speed cap rises with the gap to the other module.
+inline constexpr double kGuardSlope = 3.0;
+
+/// Takes from `desired` (m/s, the module's own frame) the part that would close on a
+/// sensed, unlinked neighbour faster than p.closing_cap + kGuardSlope x the gap beyond the
+/// touching distance, the neighbour's own velocity (as sensed) counted, one neighbour after
+/// another, nearest first.
+inline void cap_closing_speeds(const float* observation, std::size_t neighbours, const GreedyParameters& p,
+                               const double* velocity, double* desired) {
+  for (std::size_t s = 0; s < neighbours; ++s) {
+    const float* slot = observation + obs::kOwnSize + s * obs::kNeighbourSize;
+    if (slot[obs::kSlotPresent] < 0.5f || slot[obs::kSlotIsParent] > 0.5f || slot[obs::kSlotIsChild] > 0.5f) continue;
+    const double rx = slot[obs::kSlotPosition], ry = slot[obs::kSlotPosition + 1];
+    const double centres = std::sqrt(rx * rx + ry * ry);
+    if (centres < 1e-9) continue;
+    const double nx = rx / centres, ny = ry / centres;
+    const double neighbour_along =
+        (velocity[0] + slot[obs::kSlotVelocity]) * nx + (velocity[1] + slot[obs::kSlotVelocity + 1]) * ny;
+    const double allowed = static_cast<double>(p.closing_cap) +
+                           kGuardSlope * std::max(0.0, centres - static_cast<double>(p.touch_distance));
+    const double excess = desired[0] * nx + desired[1] * ny - neighbour_along - allowed;
+    if (excess > 0.0) {
+      desired[0] -= excess * nx;
+      desired[1] -= excess * ny;
+    }
+  }
+}
 
 /// Writes the greedy action (sigma_1, sigma_2, delta_link) for one observation with
 /// `neighbours` slots: drive towards the goal with a speed profile that stops on it (feed-
@@ -49,6 +82,8 @@ struct GreedyParameters {
 /// seen through the neighbour slots' flags; a module that holds any drives with
 /// p.loaded_gain of the force. With p.speed_lead > 0 the desired speed is at most the
 /// module's own speed plus p.speed_lead; near the goal it is p.approach_gain x the distance.
+/// With p.closing_cap > 0 the desired velocity is capped towards unlinked neighbours
+/// (cap_closing_speeds).
 inline void greedy_action(const float* observation, std::size_t neighbours, const GreedyParameters& p,
                           float* action) {
   bool has_children = false;
@@ -68,7 +103,8 @@ inline void greedy_action(const float* observation, std::size_t neighbours, cons
     desired_speed = std::min(desired_speed, std::hypot(velocity[0], velocity[1]) + static_cast<double>(p.speed_lead));
   }
   const double speed = distance > 1e-9 ? desired_speed / distance : 0.0;
-  const double desired[2] = {gx * speed, gy * speed};
+  double desired[2] = {gx * speed, gy * speed};
+  if (p.closing_cap > 0.0f) cap_closing_speeds(observation, neighbours, p, velocity, desired);
   for (int c = 0; c < 2; ++c) {
     const double force = p.mass * (p.linear_damping * desired[c] + kGreedyTracking * (desired[c] - velocity[c]));
     action[c] = static_cast<float>(gain * std::clamp(force / p.f_max, -1.0, 1.0));

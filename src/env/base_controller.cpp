@@ -11,7 +11,8 @@ deploy::GreedyParameters greedy_parameters(const WorldSettings& w, const BaseTun
   return {static_cast<float>(w.v_max),       static_cast<float>(w.mass),
           static_cast<float>(w.linear_damping), static_cast<float>(w.f_max),
           static_cast<float>(2.0 * w.radius + w.c_tol), static_cast<float>(tuning.loaded_gain),
-          static_cast<float>(tuning.speed_lead), static_cast<float>(tuning.approach_gain)};
+          static_cast<float>(tuning.speed_lead), static_cast<float>(tuning.approach_gain),
+          static_cast<float>(tuning.closing_cap)};
 }
 
 ActionMap::ActionMap(BaseController base, const BaseTuning& tuning, const EnvSettings& settings)

@@ -22,6 +22,7 @@ struct BaseTuning {
   double loaded_gain = 1.0;  ///< learn.base_loaded_gain: the drive of a module that holds children
   double speed_lead = 0.0;   ///< learn.base_speed_lead: m/s the desired speed may lead the own speed; 0: no limit
   double approach_gain = deploy::kGreedyGain;  ///< learn.base_approach_gain: 1/s, desired speed per metre near the goal
+  double closing_cap = 0.0;  ///< learn.base_closing_cap: m/s a module may close on an unlinked one at contact; 0: no cap
 };
 
 /// The greedy law's constants for these world settings, tuned by `tuning`.

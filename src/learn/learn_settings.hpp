@@ -49,6 +49,11 @@ struct LearnSettings {
   /// goal, in (0, 1000]; 2 is the greedy law. Above it a module slows down later and settles
   /// sooner (docs/learning.md, round 15 of docs/results.md).
   double base_approach_gain = deploy::kGreedyGain;
+  /// With learn.base = greedy: m/s, in [0, 1000], at which the base may close on a module
+  /// it is not linked to when they touch, rising by deploy::kGuardSlope per metre of gap;
+  /// 0 is the greedy law. Above 0 a module slows down before it hits (docs/learning.md,
+  /// round 21 of docs/results.md).
+  double base_closing_cap = 0.0;
   double alpha = 0.0;         ///< the frozen alpha of fixed-alpha, in [-1, 1]
   std::int64_t steps = 2'000'000;  ///< budget in agent-steps
   int worlds = 16;            ///< environments stepped together
@@ -117,7 +122,7 @@ struct RunSettings {
 /// Throws Error naming the first setting out of range or unknown.
 void validate(const LearnSettings& s);
 /// The greedy base's tuning these settings name (learn.base_loaded_gain, base_speed_lead,
-/// base_approach_gain).
+/// base_approach_gain, base_closing_cap).
 BaseTuning base_tuning(const LearnSettings& s);
 /// {"world": ..., ..., "learn": {...}}: the environment's sections plus "learn".
 nlohmann::json run_settings_to_json(const RunSettings& s);
