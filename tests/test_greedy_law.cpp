@@ -159,6 +159,45 @@ TEST(GreedyLaw, TheApproachGainSetsTheDesiredSpeedNearTheGoal) {
   EXPECT_EQ(a[2], 0.0f) << "the link is the law's";
 }
 
+TEST(GreedyLaw, TheClosingCapSlowsAModuleBeforeItHitsAnUnlinkedOne) {
+  deploy::GreedyParameters p;
+  EXPECT_EQ(p.closing_cap, 0.0f) << "the greedy law's own: no cap";
+  p.closing_cap = 0.2f;
+  std::vector<float> a(3);
+  auto o = observation(2.0f, 0.0f, 0.0f, 0.0f);
+  float* slot = o.data() + obs::kOwnSize;
+  slot[obs::kSlotPresent] = 1.0f;
+  slot[obs::kSlotPosition] = 1.25f;  // centres 1.25, the gap beyond 2r + c_tol = 1.05 is 0.2
+  deploy::greedy_action(o.data(), kSlots, p, a.data());
+  // Allowed closing speed 0.2 + 3 x 0.2 = 0.8 onto the neighbour at rest: desired (0.8, 0),
+  // force = 1 (2 x 0.8 + 4 x 0.8) = 4.8.
+  EXPECT_NEAR(a[0], 4.8 / 6.07, 1e-6);
+  EXPECT_FLOAT_EQ(a[1], 0.0f);
+  slot[obs::kSlotPosition] = 1.0f;
+  deploy::greedy_action(o.data(), kSlots, p, a.data());
+  EXPECT_NEAR(a[0], 1.2 / 6.07, 1e-6) << "touching: desired 0.2, the cap itself";
+  slot[obs::kSlotVelocity] = 0.5f;
+  deploy::greedy_action(o.data(), kSlots, p, a.data());
+  EXPECT_NEAR(a[0], 4.2 / 6.07, 1e-6) << "the neighbour moves away at 0.5: desired 0.7";
+  slot[obs::kSlotVelocity] = 0.0f;
+  slot[obs::kSlotPosition] = 0.0f;
+  slot[obs::kSlotPosition + 1] = 1.0f;
+  deploy::greedy_action(o.data(), kSlots, p, a.data());
+  EXPECT_FLOAT_EQ(a[0], 6.0f / 6.07f) << "a neighbour beside the path does not slow it";
+  EXPECT_FLOAT_EQ(a[1], 0.0f);
+  slot[obs::kSlotPosition] = 1.0f;
+  slot[obs::kSlotPosition + 1] = 0.0f;
+  for (const int linked : {obs::kSlotIsParent, obs::kSlotIsChild}) {
+    slot[linked] = 1.0f;
+    deploy::greedy_action(o.data(), kSlots, p, a.data());
+    EXPECT_FLOAT_EQ(a[0], 6.0f / 6.07f) << "a linked module cannot be hit (SPEC §5)";
+    slot[linked] = 0.0f;
+  }
+  slot[obs::kSlotPresent] = 0.0f;
+  deploy::greedy_action(o.data(), kSlots, p, a.data());
+  EXPECT_FLOAT_EQ(a[0], 6.0f / 6.07f) << "an empty slot is no neighbour";
+}
+
 TEST(GreedyLaw, TheResidualActionIsTheClippedSumWithTheCorrection) {
   const auto o = observation(2.0f, 0.0f, 0.0f, 0.0f);  // greedy: (6/6.07, 0, 0)
   const float correction[3] = {0.5f, -0.25f, 0.7f};
@@ -180,10 +219,12 @@ TEST(GreedyLaw, ParametersComeFromTheWorldSettings) {
   EXPECT_EQ(p.loaded_gain, 1.0f) << "the greedy controller is the plain law";
   EXPECT_EQ(p.speed_lead, 0.0f);
   EXPECT_EQ(p.approach_gain, static_cast<float>(deploy::kGreedyGain));
-  const deploy::GreedyParameters tuned = greedy_parameters(w, {0.4, 0.5, 3.0});
+  EXPECT_EQ(p.closing_cap, 0.0f);
+  const deploy::GreedyParameters tuned = greedy_parameters(w, {0.4, 0.5, 3.0, 0.2});
   EXPECT_FLOAT_EQ(tuned.loaded_gain, 0.4f);
   EXPECT_FLOAT_EQ(tuned.speed_lead, 0.5f);
   EXPECT_FLOAT_EQ(tuned.approach_gain, 3.0f);
+  EXPECT_FLOAT_EQ(tuned.closing_cap, 0.2f);
 }
 
 TEST(GreedyLaw, ActionMapWithoutABaseOnlyClips) {
@@ -227,6 +268,30 @@ TEST(GreedyLaw, TheGreedyControllerStillBuildsTheShapeWithFewConflicts) {
   const RolloutResult r = greedy_rollout("r2t", 12, 4, false);
   EXPECT_GE(r.summary.congruence.mean, 99.0);
   EXPECT_LE(r.summary.conflict_rate.mean, 10.0);
+}
+
+TEST(GreedyLaw, TheClosingCapRemovesMostOfGreedysConflictsOnR2aAtN20) {
+  // The base alone, in the simulator: an untrained residual policy acts as this controller.
+  EnvSettings s;
+  s.task.name = "r2a";
+  s.task.modules = 20;
+  auto task = std::make_shared<const Task>(make_task(s.task, s.world.radius));
+  const ActionMap capped(BaseController::greedy, {1.0, 0.0, deploy::kGreedyGain, 0.2}, s);
+  struct CappedGreedy final : Controller {
+    const ActionMap* map = nullptr;
+    std::vector<float> zero;
+    void act(const Env& env, std::span<float> actions) override {
+      zero.assign(actions.size(), 0.0f);
+      map->apply(env.observations(), zero, actions);
+    }
+  } controller;
+  controller.map = &capped;
+  GreedyController greedy;
+  const RolloutResult with_cap = run_rollout(task, s, controller, {4, 1000, false}, false);
+  const RolloutResult without = run_rollout(task, s, greedy, {4, 1000, false}, false);
+  EXPECT_EQ(with_cap.summary.congruence.mean, 100.0) << "r2a is still built";
+  EXPECT_LT(with_cap.summary.conflict_rate.mean, 0.6 * without.summary.conflict_rate.mean)
+      << with_cap.summary.conflict_rate.mean << " against greedy's " << without.summary.conflict_rate.mean;
 }
 
 TEST(GreedyLaw, TheGreedyControllerClosesNoCycleAtN64) {

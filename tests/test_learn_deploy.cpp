@@ -200,16 +200,19 @@ TEST(Deploy, TheBaseTuningRoundTripsAndOlderFilesActWithTheGreedyLawsOwn) {
   EXPECT_EQ(data.greedy.loaded_gain, 1.0f);
   EXPECT_EQ(data.greedy.speed_lead, 0.0f);
   EXPECT_EQ(data.greedy.approach_gain, 2.0f);
+  EXPECT_EQ(data.greedy.closing_cap, 0.0f);
   const std::vector<unsigned char> plain = deploy::serialize(data);
   data.greedy.loaded_gain = 0.4f;
   data.greedy.speed_lead = 0.5f;
   data.greedy.approach_gain = 3.0f;
+  data.greedy.closing_cap = 0.2f;
   const std::vector<unsigned char> gentle = deploy::serialize(data);
   deploy::PolicyData read;
   ASSERT_EQ(deploy::parse(gentle.data(), gentle.size(), read), deploy::Status::ok);
   EXPECT_EQ(read.greedy.loaded_gain, 0.4f);
   EXPECT_EQ(read.greedy.speed_lead, 0.5f);
   EXPECT_EQ(read.greedy.approach_gain, 3.0f);
+  EXPECT_EQ(read.greedy.closing_cap, 0.2f);
 
   // Version 2 had five greedy constants, version 3 six (the gain), version 4 seven (the lead),
   // version 5 eight (the approach gain).
@@ -224,6 +227,7 @@ TEST(Deploy, TheBaseTuningRoundTripsAndOlderFilesActWithTheGreedyLawsOwn) {
     EXPECT_EQ(read.greedy.loaded_gain, 1.0f);
     EXPECT_EQ(read.greedy.speed_lead, 0.0f);
     EXPECT_EQ(read.greedy.approach_gain, 2.0f);
+    EXPECT_EQ(read.greedy.closing_cap, 0.0f);
     loaded(old).act(observation.data(), b.data());
     EXPECT_EQ(a, b) << "version " << int(old[4]) << " acts as today's file with the law's own constants";
   }
@@ -241,6 +245,10 @@ TEST(Deploy, TheBaseTuningRoundTripsAndOlderFilesActWithTheGreedyLawsOwn) {
   data.greedy.approach_gain = 0.0f;
   const std::vector<unsigned char> unapproaching = deploy::serialize(data);
   EXPECT_EQ(deploy::parse(unapproaching.data(), unapproaching.size(), read), deploy::Status::corrupt);
+  data.greedy.approach_gain = 2.0f;
+  data.greedy.closing_cap = -0.2f;
+  const std::vector<unsigned char> repelling = deploy::serialize(data);
+  EXPECT_EQ(deploy::parse(repelling.data(), repelling.size(), read), deploy::Status::corrupt);
 }
 
 }  // namespace

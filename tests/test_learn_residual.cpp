@@ -236,23 +236,27 @@ TEST(Residual, AnUntrainedPolicyOnAGentlerBaseActsAsTheLawWithThatTuning) {
   s.learn.base_loaded_gain = 0.4;
   s.learn.base_speed_lead = 0.5;
   s.learn.base_approach_gain = 3.0;
+  s.learn.base_closing_cap = 0.2;
   const fs::path dir = untrained(s, "untrained_gentle");
   PolicyController policy(dir.string(), true, 0);
   EXPECT_EQ(policy.settings().learn.base_loaded_gain, 0.4) << "the gain is read back from the run";
   EXPECT_EQ(policy.settings().learn.base_speed_lead, 0.5) << "and the lead";
   EXPECT_EQ(policy.settings().learn.base_approach_gain, 3.0) << "and the approach gain";
+  EXPECT_EQ(policy.settings().learn.base_closing_cap, 0.2) << "and the closing cap";
   deploy::Policy exported;
   const std::vector<unsigned char> bytes = deploy::serialize(export_policy(policy, 0));
   ASSERT_EQ(exported.load(bytes.data(), bytes.size()), deploy::Status::ok);
 
   auto task = std::make_shared<const Task>(make_task(s.env.task, s.env.world.radius));
   Env env(task, s.env);
-  const deploy::GreedyParameters gentle = greedy_parameters(s.env.world, {0.4, 0.5, 3.0}),
-                                 no_approach = greedy_parameters(s.env.world, {0.4, 0.5}),
+  const deploy::GreedyParameters gentle = greedy_parameters(s.env.world, {0.4, 0.5, 3.0, 0.2}),
+                                 no_approach = greedy_parameters(s.env.world, {0.4, 0.5, deploy::kGreedyGain, 0.2}),
+                                 no_cap = greedy_parameters(s.env.world, {0.4, 0.5, 3.0}),
                                  plain = greedy_parameters(s.env.world);
   std::vector<float> actions(static_cast<std::size_t>(env.size()) * Env::kActionSize), law(Env::kActionSize),
-      greedy(Env::kActionSize), on_board(Env::kActionSize), no_approach_law(Env::kActionSize);
-  long differing = 0, softer = 0, by_the_gain = 0;
+      greedy(Env::kActionSize), on_board(Env::kActionSize), no_approach_law(Env::kActionSize),
+      no_cap_law(Env::kActionSize);
+  long differing = 0, softer = 0, by_the_gain = 0, by_the_cap = 0;
   EpisodeHooks hooks;
   hooks.before_step = [&](const Env& e, std::span<const float> chosen) {
     const std::size_t o = static_cast<std::size_t>(e.observation_size());
@@ -262,12 +266,14 @@ TEST(Residual, AnUntrainedPolicyOnAGentlerBaseActsAsTheLawWithThatTuning) {
       deploy::greedy_action(observation, slots, gentle, law.data());
       deploy::greedy_action(observation, slots, plain, greedy.data());
       deploy::greedy_action(observation, slots, no_approach, no_approach_law.data());
+      deploy::greedy_action(observation, slots, no_cap, no_cap_law.data());
       exported.act(observation, on_board.data());
       for (int c = 0; c < Env::kActionSize; ++c) {
         const std::size_t k = static_cast<std::size_t>(i) * Env::kActionSize + c;
         differing += chosen[k] != law[c] || on_board[c] != law[c];
         softer += std::abs(law[c]) < std::abs(greedy[c]);
         by_the_gain += law[c] != no_approach_law[c];
+        by_the_cap += law[c] != no_cap_law[c];
       }
     }
   };
@@ -275,6 +281,7 @@ TEST(Residual, AnUntrainedPolicyOnAGentlerBaseActsAsTheLawWithThatTuning) {
   EXPECT_EQ(differing, 0);
   EXPECT_GT(softer, 0) << "modules start and drive more softly than under the greedy law";
   EXPECT_GT(by_the_gain, 0) << "and the approach gain changes actions that the law's own would not";
+  EXPECT_GT(by_the_cap, 0) << "and so does the closing cap";
   fs::remove_all(dir);
 }
 
@@ -294,6 +301,16 @@ TEST(Residual, ABaseTuningOutsideItsRangeOrWithoutAGreedyBaseIsRefused) {
     s.learn.base_approach_gain = approach;
     EXPECT_THAT(error_of([&] { validate(s.learn); }), HasSubstr("learn.base_approach_gain")) << approach;
   }
+  s.learn.base_approach_gain = 2.0;
+  for (const double cap : {-0.1, 2e3, std::nan("")}) {
+    s.learn.base_closing_cap = cap;
+    EXPECT_THAT(error_of([&] { validate(s.learn); }), HasSubstr("learn.base_closing_cap")) << cap;
+  }
+  s.learn.base_closing_cap = 0.2;
+  s.learn.base = BaseController::none;
+  EXPECT_THAT(error_of([&] { validate(s.learn); }), HasSubstr("learn.base_closing_cap")) << "a cap without a base";
+  s.learn.base = BaseController::greedy;
+  s.learn.base_closing_cap = 0.0;
   s.learn.base_speed_lead = 0.5;
   s.learn.base_approach_gain = 3.0;
   EXPECT_NO_THROW(validate(s.learn));
