@@ -41,16 +41,16 @@ struct GreedyParameters {
   float approach_gain = static_cast<float>(kGreedyGain);
   /// m/s, >= 0; 0 is the greedy law itself. Above 0 the desired velocity closes on each
   /// sensed module it is not linked to at most this fast at the touching distance, plus
-  /// kGuardSlope x the gap beyond it (learn.base_closing_cap), so a module slows down
+  /// kClosingCapSlope x the gap beyond it (learn.base_closing_cap), so a module slows down
   /// before it hits: a collision is a contact closing faster than 0.5 v_max (SPEC §5).
   float closing_cap = 0.0f;
 };
 
 /// 1/s: how fast the closing-speed cap rises with the gap to the other module.
-inline constexpr double kGuardSlope = 3.0;
+inline constexpr double kClosingCapSlope = 3.0;
 
 /// Takes from `desired` (m/s, the module's own frame) the part that would close on a
-/// sensed, unlinked neighbour faster than p.closing_cap + kGuardSlope x the gap beyond the
+/// sensed, unlinked neighbour faster than p.closing_cap + kClosingCapSlope x the gap beyond the
 /// touching distance, the neighbour's own velocity (as sensed) counted, one neighbour after
 /// another, nearest first.
 inline void cap_closing_speeds(const float* observation, std::size_t neighbours, const GreedyParameters& p,
@@ -65,7 +65,7 @@ inline void cap_closing_speeds(const float* observation, std::size_t neighbours,
     const double neighbour_along =
         (velocity[0] + slot[obs::kSlotVelocity]) * nx + (velocity[1] + slot[obs::kSlotVelocity + 1]) * ny;
     const double allowed = static_cast<double>(p.closing_cap) +
-                           kGuardSlope * std::max(0.0, centres - static_cast<double>(p.touch_distance));
+                           kClosingCapSlope * std::max(0.0, centres - static_cast<double>(p.touch_distance));
     const double excess = desired[0] * nx + desired[1] * ny - neighbour_along - allowed;
     if (excess > 0.0) {
       desired[0] -= excess * nx;

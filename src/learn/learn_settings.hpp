@@ -50,7 +50,7 @@ struct LearnSettings {
   /// sooner (docs/learning.md, round 15 of docs/results.md).
   double base_approach_gain = deploy::kGreedyGain;
   /// With learn.base = greedy: m/s, in [0, 1000], at which the base may close on a module
-  /// it is not linked to when they touch, rising by deploy::kGuardSlope per metre of gap;
+  /// it is not linked to when they touch, rising by deploy::kClosingCapSlope per metre of gap;
   /// 0 is the greedy law. Above 0 a module slows down before it hits (docs/learning.md,
   /// round 21 of docs/results.md).
   double base_closing_cap = 0.0;
