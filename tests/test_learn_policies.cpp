@@ -27,6 +27,7 @@ struct Shipped {
   double approach_gain = 2.0; ///< learn.base_approach_gain it was trained with (rounds 15, 16)
   double speed_lead = 0.0;    ///< learn.base_speed_lead it was trained with (round 18)
   double closing_cap = 0.0;   ///< learn.base_closing_cap it was trained with (round 21)
+  double conflict_cost = 3.0; ///< reward.c_c it was trained with (round 33: 20 for its last 4M)
 };
 
 class ShippedPolicy : public ::testing::TestWithParam<Shipped> {};
@@ -49,6 +50,7 @@ TEST_P(ShippedPolicy, LoadsAndReachesItsCongruence) {
   EXPECT_EQ(policy.settings().learn.base_approach_gain, shipped.approach_gain);
   EXPECT_EQ(policy.settings().learn.base_speed_lead, shipped.speed_lead);
   EXPECT_EQ(policy.settings().learn.base_closing_cap, shipped.closing_cap);
+  EXPECT_EQ(policy.settings().env.reward.c_c, shipped.conflict_cost);
   auto task = std::make_shared<const Task>(make_task(s.task, s.world.radius));
   const RolloutResult r = run_rollout(task, s, policy, {.episodes = 5, .seed = 11, .record = false}, false);
   EXPECT_GE(r.summary.congruence.mean, shipped.congruence_floor);
@@ -56,12 +58,13 @@ TEST_P(ShippedPolicy, LoadsAndReachesItsCongruence) {
 
 // The seed-1 APPO runs of rounds 11 (N = 12 and 32), 12 (N = 64 r2a, with the loaded
 // gain 0.4), 15 (N = 64 r2phi) and 16 (N = 32 r2a), the last two with the approach gain 3,
-// 18 (N = 64 r2t: the speed lead 0.5, the approach gain 4 and the away cost 0.4) and 21
-// (N = 20: the closing cap 0.2) of the controller study (docs/results.md), trained on the
-// corrected greedy law;
+// 18 (N = 64 r2t: the speed lead 0.5, the approach gain 4 and the away cost 0.4), 21
+// (N = 20: the closing cap 0.2) and 33 (N = 64 r2a: the closing cap 0.1 and the away cost
+// 0.4, 4M agent-steps continued for 4M more at c_c = 20) of the controller study
+// (docs/results.md), trained on the corrected greedy law;
 // every one gave MC 100 on these 5 episodes when it was shipped, but appo-r2phi-n32 (92.3;
-// greedy's MC on r2phi at N = 32 is 92.0) and the N = 64 r2a and r2phi ones (96.3 and 95.3;
-// greedy's MC there is 92.6 and 88.5).
+// greedy's MC on r2phi at N = 32 is 92.0) and appo-r2phi-n64 (95.3; greedy's MC there is
+// 88.5).
 INSTANTIATE_TEST_SUITE_P(Tasks, ShippedPolicy,
                          ::testing::Values(Shipped{"appo-r2t", "r2t", 12, 99.0, 3.0, 0.05},
                                            Shipped{"appo-r2a", "r2a", 12, 99.0, 3.0, 0.05},
@@ -73,7 +76,7 @@ INSTANTIATE_TEST_SUITE_P(Tasks, ShippedPolicy,
                                            Shipped{"appo-r2a-n32", "r2a", 32, 98.0, 3.0, 0.05, 1.0, 3.0},
                                            Shipped{"appo-r2phi-n32", "r2phi", 32, 91.0, 3.0, 0.05},
                                            Shipped{"appo-r2t-n64", "r2t", 64, 98.0, 3.0, 0.4, 1.0, 4.0, 0.5},
-                                           Shipped{"appo-r2a-n64", "r2a", 64, 90.0, 3.0, 0.05, 0.4},
+                                           Shipped{"appo-r2a-n64", "r2a", 64, 98.0, 3.0, 0.4, 1.0, 2.0, 0.0, 0.1, 20.0},
                                            Shipped{"appo-r2phi-n64", "r2phi", 64, 93.0, 3.0, 0.05, 1.0, 3.0}),
                          [](const ::testing::TestParamInfo<Shipped>& param) {
                            std::string name = param.param.folder;
