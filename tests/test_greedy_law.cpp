@@ -2,6 +2,7 @@
 // GreedyController that drives every module by it still builds the shapes.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <memory>
 #include <vector>
 
@@ -198,6 +199,49 @@ TEST(GreedyLaw, TheClosingCapSlowsAModuleBeforeItHitsAnUnlinkedOne) {
   EXPECT_FLOAT_EQ(a[0], 6.0f / 6.07f) << "an empty slot is no neighbour";
 }
 
+TEST(GreedyLaw, TheLoadedHoldMovesALoadedModuleWithItsLinksAlongThem) {
+  deploy::GreedyParameters p;
+  EXPECT_EQ(p.loaded_hold, 0.0f) << "the greedy law's own: no hold";
+  p.loaded_hold = 0.5f;
+  std::vector<float> a(3);
+  auto o = observation(-2.0f, 2.0f, 0.0f, 0.0f);  // desired v_max (-1, 1) / sqrt 2
+  o[obs::kLatched] = 1.0f;
+  float* parent = o.data() + obs::kOwnSize;
+  parent[obs::kSlotPresent] = 1.0f;
+  parent[obs::kSlotIsParent] = 1.0f;
+  parent[obs::kSlotPosition] = 1.0f;  // at +x: the goal's -x part pulls the latch apart
+  float* child = parent + obs::kNeighbourSize;
+  child[obs::kSlotPresent] = 1.0f;
+  child[obs::kSlotPosition + 1] = -1.0f;  // at -y, not yet flagged as a child
+  const float law = 6.0f / std::sqrt(2.0f) / 6.07f;
+  deploy::greedy_action(o.data(), kSlots, p, a.data());
+  EXPECT_FLOAT_EQ(a[0], -law) << "a module without children drives as the greedy law";
+  EXPECT_FLOAT_EQ(a[1], law);
+  child[obs::kSlotIsChild] = 1.0f;
+  deploy::greedy_action(o.data(), kSlots, p, a.data());
+  EXPECT_FLOAT_EQ(a[0], -0.5f * law) << "half of the pull away from the parent is held";
+  EXPECT_FLOAT_EQ(a[1], 0.5f * law) << "and half of the pull away from the child";
+  p.loaded_hold = 1.0f;
+  deploy::greedy_action(o.data(), kSlots, p, a.data());
+  EXPECT_NEAR(a[0], 0.0f, 1e-6) << "all of it: the module keeps to its links";
+  EXPECT_NEAR(a[1], 0.0f, 1e-6);
+  parent[obs::kSlotVelocity] = 0.5f;
+  deploy::greedy_action(o.data(), kSlots, p, a.data());
+  EXPECT_NEAR(a[0], 3.0 / 6.07, 1e-6) << "it moves with a parent that moves: 2 x 0.5 + 4 (0.5 - 0)";
+  parent[obs::kSlotVelocity] = 0.0f;
+  o[obs::kGoal] = 2.0f;  // the goal now lies beyond the parent: the hold also stops a push into it
+  deploy::greedy_action(o.data(), kSlots, p, a.data());
+  EXPECT_NEAR(a[0], 0.0f, 1e-6);
+  child[obs::kSlotIsChild] = 0.0f;
+  parent[obs::kSlotIsParent] = 0.0f;
+  child[obs::kSlotIsChild] = 1.0f;
+  child[obs::kSlotPosition + 1] = 0.0f;
+  child[obs::kSlotPosition] = -1.0f;  // a child behind, the former parent now unlinked ahead
+  deploy::greedy_action(o.data(), kSlots, p, a.data());
+  EXPECT_NEAR(a[0], 0.0f, 1e-6) << "driving away from the child is held";
+  EXPECT_NEAR(a[1], law, 1e-6) << "an unlinked neighbour is no link";
+}
+
 TEST(GreedyLaw, TheResidualActionIsTheClippedSumWithTheCorrection) {
   const auto o = observation(2.0f, 0.0f, 0.0f, 0.0f);  // greedy: (6/6.07, 0, 0)
   const float correction[3] = {0.5f, -0.25f, 0.7f};
@@ -220,11 +264,13 @@ TEST(GreedyLaw, ParametersComeFromTheWorldSettings) {
   EXPECT_EQ(p.speed_lead, 0.0f);
   EXPECT_EQ(p.approach_gain, static_cast<float>(deploy::kGreedyGain));
   EXPECT_EQ(p.closing_cap, 0.0f);
-  const deploy::GreedyParameters tuned = greedy_parameters(w, {0.4, 0.5, 3.0, 0.2});
+  EXPECT_EQ(p.loaded_hold, 0.0f);
+  const deploy::GreedyParameters tuned = greedy_parameters(w, {0.4, 0.5, 3.0, 0.2, 0.7});
   EXPECT_FLOAT_EQ(tuned.loaded_gain, 0.4f);
   EXPECT_FLOAT_EQ(tuned.speed_lead, 0.5f);
   EXPECT_FLOAT_EQ(tuned.approach_gain, 3.0f);
   EXPECT_FLOAT_EQ(tuned.closing_cap, 0.2f);
+  EXPECT_FLOAT_EQ(tuned.loaded_hold, 0.7f);
 }
 
 TEST(GreedyLaw, ActionMapWithoutABaseOnlyClips) {

@@ -237,26 +237,29 @@ TEST(Residual, AnUntrainedPolicyOnAGentlerBaseActsAsTheLawWithThatTuning) {
   s.learn.base_speed_lead = 0.5;
   s.learn.base_approach_gain = 3.0;
   s.learn.base_closing_cap = 0.2;
+  s.learn.base_loaded_hold = 0.5;
   const fs::path dir = untrained(s, "untrained_gentle");
   PolicyController policy(dir.string(), true, 0);
   EXPECT_EQ(policy.settings().learn.base_loaded_gain, 0.4) << "the gain is read back from the run";
   EXPECT_EQ(policy.settings().learn.base_speed_lead, 0.5) << "and the lead";
   EXPECT_EQ(policy.settings().learn.base_approach_gain, 3.0) << "and the approach gain";
   EXPECT_EQ(policy.settings().learn.base_closing_cap, 0.2) << "and the closing cap";
+  EXPECT_EQ(policy.settings().learn.base_loaded_hold, 0.5) << "and the loaded hold";
   deploy::Policy exported;
   const std::vector<unsigned char> bytes = deploy::serialize(export_policy(policy, 0));
   ASSERT_EQ(exported.load(bytes.data(), bytes.size()), deploy::Status::ok);
 
   auto task = std::make_shared<const Task>(make_task(s.env.task, s.env.world.radius));
   Env env(task, s.env);
-  const deploy::GreedyParameters gentle = greedy_parameters(s.env.world, {0.4, 0.5, 3.0, 0.2}),
-                                 no_approach = greedy_parameters(s.env.world, {0.4, 0.5, deploy::kGreedyGain, 0.2}),
-                                 no_cap = greedy_parameters(s.env.world, {0.4, 0.5, 3.0}),
+  const deploy::GreedyParameters gentle = greedy_parameters(s.env.world, {0.4, 0.5, 3.0, 0.2, 0.5}),
+                                 no_approach = greedy_parameters(s.env.world, {0.4, 0.5, deploy::kGreedyGain, 0.2, 0.5}),
+                                 no_cap = greedy_parameters(s.env.world, {0.4, 0.5, 3.0, 0.0, 0.5}),
+                                 no_hold = greedy_parameters(s.env.world, {0.4, 0.5, 3.0, 0.2}),
                                  plain = greedy_parameters(s.env.world);
   std::vector<float> actions(static_cast<std::size_t>(env.size()) * Env::kActionSize), law(Env::kActionSize),
       greedy(Env::kActionSize), on_board(Env::kActionSize), no_approach_law(Env::kActionSize),
-      no_cap_law(Env::kActionSize);
-  long differing = 0, softer = 0, by_the_gain = 0, by_the_cap = 0;
+      no_cap_law(Env::kActionSize), no_hold_law(Env::kActionSize);
+  long differing = 0, softer = 0, by_the_gain = 0, by_the_cap = 0, by_the_hold = 0;
   EpisodeHooks hooks;
   hooks.before_step = [&](const Env& e, std::span<const float> chosen) {
     const std::size_t o = static_cast<std::size_t>(e.observation_size());
@@ -267,6 +270,7 @@ TEST(Residual, AnUntrainedPolicyOnAGentlerBaseActsAsTheLawWithThatTuning) {
       deploy::greedy_action(observation, slots, plain, greedy.data());
       deploy::greedy_action(observation, slots, no_approach, no_approach_law.data());
       deploy::greedy_action(observation, slots, no_cap, no_cap_law.data());
+      deploy::greedy_action(observation, slots, no_hold, no_hold_law.data());
       exported.act(observation, on_board.data());
       for (int c = 0; c < Env::kActionSize; ++c) {
         const std::size_t k = static_cast<std::size_t>(i) * Env::kActionSize + c;
@@ -274,6 +278,7 @@ TEST(Residual, AnUntrainedPolicyOnAGentlerBaseActsAsTheLawWithThatTuning) {
         softer += std::abs(law[c]) < std::abs(greedy[c]);
         by_the_gain += law[c] != no_approach_law[c];
         by_the_cap += law[c] != no_cap_law[c];
+        by_the_hold += law[c] != no_hold_law[c];
       }
     }
   };
@@ -282,6 +287,7 @@ TEST(Residual, AnUntrainedPolicyOnAGentlerBaseActsAsTheLawWithThatTuning) {
   EXPECT_GT(softer, 0) << "modules start and drive more softly than under the greedy law";
   EXPECT_GT(by_the_gain, 0) << "and the approach gain changes actions that the law's own would not";
   EXPECT_GT(by_the_cap, 0) << "and so does the closing cap";
+  EXPECT_GT(by_the_hold, 0) << "and so does the loaded hold";
   fs::remove_all(dir);
 }
 
@@ -311,6 +317,15 @@ TEST(Residual, ABaseTuningOutsideItsRangeOrWithoutAGreedyBaseIsRefused) {
   EXPECT_THAT(error_of([&] { validate(s.learn); }), HasSubstr("learn.base_closing_cap")) << "a cap without a base";
   s.learn.base = BaseController::greedy;
   s.learn.base_closing_cap = 0.0;
+  for (const double hold : {-0.1, 1.5, std::nan("")}) {
+    s.learn.base_loaded_hold = hold;
+    EXPECT_THAT(error_of([&] { validate(s.learn); }), HasSubstr("learn.base_loaded_hold")) << hold;
+  }
+  s.learn.base_loaded_hold = 1.0;
+  s.learn.base = BaseController::none;
+  EXPECT_THAT(error_of([&] { validate(s.learn); }), HasSubstr("learn.base_loaded_hold")) << "a hold without a base";
+  s.learn.base = BaseController::greedy;
+  s.learn.base_loaded_hold = 0.0;
   s.learn.base_speed_lead = 0.5;
   s.learn.base_approach_gain = 3.0;
   EXPECT_NO_THROW(validate(s.learn));

@@ -44,7 +44,33 @@ struct GreedyParameters {
   /// kClosingCapSlope x the gap beyond it (learn.base_closing_cap), so a module slows down
   /// before it hits: a collision is a contact closing faster than 0.5 v_max (SPEC §5).
   float closing_cap = 0.0f;
+  /// In [0, 1]; 0 is the greedy law itself. A module that holds children takes this fraction
+  /// off the difference between its desired velocity and each linked neighbour's, along the
+  /// line between them (learn.base_loaded_hold), so it neither pulls its latches apart nor
+  /// pushes them in: a latch breaks under either, and a loaded module's break splits the
+  /// shape (SPEC §5). The start shape then comes apart more from its leaves inwards.
+  float loaded_hold = 0.0f;
 };
+
+/// The line from a module to a sensed neighbour: its unit vector n, the centre distance, and
+/// how fast the neighbour moves along n, its relative velocity and `velocity` (the module's
+/// own) summed.
+struct LineToNeighbour {
+  double nx = 0.0, ny = 0.0, centres = 0.0, neighbour_along = 0.0;
+};
+
+/// The line to the neighbour in `slot`; false for an empty slot or one at the own centre.
+inline bool line_to(const float* slot, const double* velocity, LineToNeighbour& line) {
+  if (slot[obs::kSlotPresent] < 0.5f) return false;
+  const double rx = slot[obs::kSlotPosition], ry = slot[obs::kSlotPosition + 1];
+  line.centres = std::sqrt(rx * rx + ry * ry);
+  if (line.centres < 1e-9) return false;
+  line.nx = rx / line.centres;
+  line.ny = ry / line.centres;
+  line.neighbour_along =
+      (velocity[0] + slot[obs::kSlotVelocity]) * line.nx + (velocity[1] + slot[obs::kSlotVelocity + 1]) * line.ny;
+  return true;
+}
 
 /// 1/s: how fast the closing-speed cap rises with the gap to the other module.
 inline constexpr double kClosingCapSlope = 3.0;
@@ -57,20 +83,32 @@ inline void cap_closing_speeds(const float* observation, std::size_t neighbours,
                                const double* velocity, double* desired) {
   for (std::size_t s = 0; s < neighbours; ++s) {
     const float* slot = observation + obs::kOwnSize + s * obs::kNeighbourSize;
-    if (slot[obs::kSlotPresent] < 0.5f || slot[obs::kSlotIsParent] > 0.5f || slot[obs::kSlotIsChild] > 0.5f) continue;
-    const double rx = slot[obs::kSlotPosition], ry = slot[obs::kSlotPosition + 1];
-    const double centres = std::sqrt(rx * rx + ry * ry);
-    if (centres < 1e-9) continue;
-    const double nx = rx / centres, ny = ry / centres;
-    const double neighbour_along =
-        (velocity[0] + slot[obs::kSlotVelocity]) * nx + (velocity[1] + slot[obs::kSlotVelocity + 1]) * ny;
+    LineToNeighbour line;
+    if (slot[obs::kSlotIsParent] > 0.5f || slot[obs::kSlotIsChild] > 0.5f || !line_to(slot, velocity, line)) continue;
     const double allowed = static_cast<double>(p.closing_cap) +
-                           kClosingCapSlope * std::max(0.0, centres - static_cast<double>(p.touch_distance));
-    const double excess = desired[0] * nx + desired[1] * ny - neighbour_along - allowed;
+                           kClosingCapSlope * std::max(0.0, line.centres - static_cast<double>(p.touch_distance));
+    const double excess = desired[0] * line.nx + desired[1] * line.ny - line.neighbour_along - allowed;
     if (excess > 0.0) {
-      desired[0] -= excess * nx;
-      desired[1] -= excess * ny;
+      desired[0] -= excess * line.nx;
+      desired[1] -= excess * line.ny;
     }
+  }
+}
+
+/// Takes from `desired` (m/s, the module's own frame) p.loaded_hold of its difference from
+/// each linked neighbour's sensed velocity along the line between them, one link after
+/// another, nearest first: a module that holds children moves with its parent and its
+/// children along their latches, so it neither pulls a latch apart nor pushes it in.
+inline void hold_links(const float* observation, std::size_t neighbours, const GreedyParameters& p,
+                       const double* velocity, double* desired) {
+  for (std::size_t s = 0; s < neighbours; ++s) {
+    const float* slot = observation + obs::kOwnSize + s * obs::kNeighbourSize;
+    LineToNeighbour line;
+    if ((slot[obs::kSlotIsParent] < 0.5f && slot[obs::kSlotIsChild] < 0.5f) || !line_to(slot, velocity, line)) continue;
+    const double held =
+        static_cast<double>(p.loaded_hold) * (desired[0] * line.nx + desired[1] * line.ny - line.neighbour_along);
+    desired[0] -= held * line.nx;
+    desired[1] -= held * line.ny;
   }
 }
 
@@ -82,8 +120,9 @@ inline void cap_closing_speeds(const float* observation, std::size_t neighbours,
 /// seen through the neighbour slots' flags; a module that holds any drives with
 /// p.loaded_gain of the force. With p.speed_lead > 0 the desired speed is at most the
 /// module's own speed plus p.speed_lead; near the goal it is p.approach_gain x the distance.
-/// With p.closing_cap > 0 the desired velocity is capped towards unlinked neighbours
-/// (cap_closing_speeds).
+/// With p.loaded_hold > 0 a module that holds children moves more with its links along
+/// them (hold_links); with p.closing_cap > 0 the desired velocity is capped
+/// towards unlinked neighbours (cap_closing_speeds).
 inline void greedy_action(const float* observation, std::size_t neighbours, const GreedyParameters& p,
                           float* action) {
   bool has_children = false;
@@ -104,6 +143,7 @@ inline void greedy_action(const float* observation, std::size_t neighbours, cons
   }
   const double speed = distance > 1e-9 ? desired_speed / distance : 0.0;
   double desired[2] = {gx * speed, gy * speed};
+  if (p.loaded_hold > 0.0f && has_children) hold_links(observation, neighbours, p, velocity, desired);
   if (p.closing_cap > 0.0f) cap_closing_speeds(observation, neighbours, p, velocity, desired);
   for (int c = 0; c < 2; ++c) {
     const double force = p.mass * (p.linear_damping * desired[c] + kGreedyTracking * (desired[c] - velocity[c]));
