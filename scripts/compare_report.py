@@ -8,7 +8,7 @@ CR_sem) and once with the seed SEM (MC_seed_sem, CR_seed_sem; "-" where the tabl
     scripts/compare_report.py TABLE.csv [FIRST SECOND]     (default: ippo1 appo)
 
 With --per-seed it prints, for every task and method of a compare output folder, each
-seed's MC and CR means over its test episodes, read from the folder's
+seed's MC, AT and CR means over its test episodes, read from the folder's
 evaluations/<method>-<task>-s<seed>-compare.json (the runs behind a table's pooled row).
 
     scripts/compare_report.py --per-seed COMPARE_DIR
@@ -32,14 +32,14 @@ def per_seed(folder):
             continue
         _, means = episode_means(os.path.join(evaluations, name))
         cells.setdefault((match.group(2), match.group(1)), []).append(
-            (int(match.group(3)), means["congruence"], means["conflict_rate"]))
+            (int(match.group(3)), means["congruence"], means["average_time"], means["conflict_rate"]))
     if not cells:
         sys.exit(f"error: no <method>-<task>-s<seed>-compare.json in '{evaluations}'")
-    lines = ["| task | method | seeds | per-seed MC | per-seed CR |", "|---|---|---|---|---|"]
+    lines = ["| task | method | seeds | per-seed MC | per-seed AT | per-seed CR |", "|---|---|---|---|---|---|"]
     for (task, method), seeds in sorted(cells.items()):
         seeds.sort()
-        lines.append(f"| {task} | {method} | {','.join(str(s[0]) for s in seeds)} | "
-                     + " ".join(f"{s[1]:.1f}" for s in seeds) + " | " + " ".join(f"{s[2]:.1f}" for s in seeds) + " |")
+        columns = [" ".join(f"{s[k]:.{places}f}" for s in seeds) for k, places in ((1, 1), (2, 2), (3, 1))]
+        lines.append(f"| {task} | {method} | {','.join(str(s[0]) for s in seeds)} | " + " | ".join(columns) + " |")
     print("\n".join(lines))
 
 

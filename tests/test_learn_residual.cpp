@@ -252,7 +252,8 @@ TEST(Residual, AnUntrainedPolicyOnAGentlerBaseActsAsTheLawWithThatTuning) {
   auto task = std::make_shared<const Task>(make_task(s.env.task, s.env.world.radius));
   Env env(task, s.env);
   const deploy::GreedyParameters gentle = greedy_parameters(s.env.world, {0.4, 0.5, 3.0, 0.2, 0.5}),
-                                 no_approach = greedy_parameters(s.env.world, {0.4, 0.5, deploy::kGreedyGain, 0.2, 0.5}),
+                                 no_approach =
+                                     greedy_parameters(s.env.world, {0.4, 0.5, deploy::kGreedyGain, 0.2, 0.5}),
                                  no_cap = greedy_parameters(s.env.world, {0.4, 0.5, 3.0, 0.0, 0.5}),
                                  no_hold = greedy_parameters(s.env.world, {0.4, 0.5, 3.0, 0.2}),
                                  plain = greedy_parameters(s.env.world);

@@ -40,17 +40,17 @@ def test_a_missing_method_is_named(tmp_path):
 def test_per_seed_means_of_a_compare_folder(tmp_path):
     evaluations = tmp_path / "evaluations"
     evaluations.mkdir()
-    episodes = {("appo", "r2t", 2): [(90, 40), (100, 50)], ("appo", "r2t", 10): [(80, 20)],
-                ("ippo1", "r2t", 1): [(70, 60), (80, 70), (90, 80)]}
+    episodes = {("appo", "r2t", 2): [(90, 1.0, 40), (100, 1.5, 50)], ("appo", "r2t", 10): [(80, 2.0, 20)],
+                ("ippo1", "r2t", 1): [(70, 1.0, 60), (80, 1.0, 70), (90, 1.3, 80)]}
     for (method, task, seed), values in episodes.items():
-        result = [{"congruence": mc, "average_time": 1.0, "conflict_rate": cr} for mc, cr in values]
+        result = [{"congruence": mc, "average_time": at, "conflict_rate": cr} for mc, at, cr in values]
         (evaluations / f"{method}-{task}-s{seed}-compare.json").write_text(json.dumps({"result": result}))
     out = subprocess.run([sys.executable, SCRIPT, "--per-seed", str(tmp_path)], capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
     lines = out.stdout.splitlines()
     # Seeds in numeric order (2 before 10), each its own episodes' mean.
-    assert lines[2] == "| r2t | appo | 2,10 | 95.0 80.0 | 45.0 20.0 |"
-    assert lines[3] == "| r2t | ippo1 | 1 | 80.0 | 70.0 |"
+    assert lines[2] == "| r2t | appo | 2,10 | 95.0 80.0 | 1.25 2.00 | 45.0 20.0 |"
+    assert lines[3] == "| r2t | ippo1 | 1 | 80.0 | 1.10 | 70.0 |"
 
 
 def test_per_seed_names_a_folder_without_evaluations(tmp_path):

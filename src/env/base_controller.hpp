@@ -23,7 +23,7 @@ struct BaseTuning {
   double speed_lead = 0.0;   ///< learn.base_speed_lead: m/s the desired speed may lead the own speed; 0: no limit
   double approach_gain = deploy::kGreedyGain;  ///< learn.base_approach_gain: 1/s, desired speed per metre near the goal
   double closing_cap = 0.0;  ///< learn.base_closing_cap: m/s a module may close on an unlinked one at contact; 0: no cap
-  double loaded_hold = 0.0;  ///< learn.base_loaded_hold: fraction of a loaded module's velocity along its links that follows them
+  double loaded_hold = 0.0;  ///< learn.base_loaded_hold: share of a loaded module's strain on its links held; 0: none
 };
 
 /// The greedy law's constants for these world settings, tuned by `tuning`.
