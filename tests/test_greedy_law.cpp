@@ -229,6 +229,18 @@ TEST(GreedyLaw, TheLoadedHoldMovesALoadedModuleWithItsLinksAlongThem) {
   deploy::greedy_action(o.data(), kSlots, p, a.data());
   EXPECT_NEAR(a[0], 3.0 / 6.07, 1e-6) << "it moves with a parent that moves: 2 x 0.5 + 4 (0.5 - 0)";
   parent[obs::kSlotVelocity] = 0.0f;
+  o[obs::kParentIsTarget] = 1.0f;
+  p.loaded_hold_seated = 0.5f;
+  deploy::greedy_action(o.data(), kSlots, p, a.data());
+  EXPECT_FLOAT_EQ(a[0], -0.5f * law) << "on its target parent it keeps half of the hold";
+  EXPECT_FLOAT_EQ(a[1], 0.5f * law);
+  p.loaded_hold_seated = 0.0f;
+  deploy::greedy_action(o.data(), kSlots, p, a.data());
+  EXPECT_FLOAT_EQ(a[0], -law) << "and none of it";
+  o[obs::kParentIsTarget] = 0.0f;
+  deploy::greedy_action(o.data(), kSlots, p, a.data());
+  EXPECT_NEAR(a[0], 0.0f, 1e-6) << "off its target parent the whole hold stays";
+  p.loaded_hold_seated = 1.0f;
   o[obs::kGoal] = 2.0f;  // the goal now lies beyond the parent: the hold also stops a push into it
   deploy::greedy_action(o.data(), kSlots, p, a.data());
   EXPECT_NEAR(a[0], 0.0f, 1e-6);
@@ -265,12 +277,14 @@ TEST(GreedyLaw, ParametersComeFromTheWorldSettings) {
   EXPECT_EQ(p.approach_gain, static_cast<float>(deploy::kGreedyGain));
   EXPECT_EQ(p.closing_cap, 0.0f);
   EXPECT_EQ(p.loaded_hold, 0.0f);
-  const deploy::GreedyParameters tuned = greedy_parameters(w, {0.4, 0.5, 3.0, 0.2, 0.7});
+  EXPECT_EQ(p.loaded_hold_seated, 1.0f);
+  const deploy::GreedyParameters tuned = greedy_parameters(w, {0.4, 0.5, 3.0, 0.2, 0.7, 0.3});
   EXPECT_FLOAT_EQ(tuned.loaded_gain, 0.4f);
   EXPECT_FLOAT_EQ(tuned.speed_lead, 0.5f);
   EXPECT_FLOAT_EQ(tuned.approach_gain, 3.0f);
   EXPECT_FLOAT_EQ(tuned.closing_cap, 0.2f);
   EXPECT_FLOAT_EQ(tuned.loaded_hold, 0.7f);
+  EXPECT_FLOAT_EQ(tuned.loaded_hold_seated, 0.3f);
 }
 
 TEST(GreedyLaw, ActionMapWithoutABaseOnlyClips) {

@@ -202,12 +202,14 @@ TEST(Deploy, TheBaseTuningRoundTripsAndOlderFilesActWithTheGreedyLawsOwn) {
   EXPECT_EQ(data.greedy.approach_gain, 2.0f);
   EXPECT_EQ(data.greedy.closing_cap, 0.0f);
   EXPECT_EQ(data.greedy.loaded_hold, 0.0f);
+  EXPECT_EQ(data.greedy.loaded_hold_seated, 1.0f);
   const std::vector<unsigned char> plain = deploy::serialize(data);
   data.greedy.loaded_gain = 0.4f;
   data.greedy.speed_lead = 0.5f;
   data.greedy.approach_gain = 3.0f;
   data.greedy.closing_cap = 0.2f;
   data.greedy.loaded_hold = 0.7f;
+  data.greedy.loaded_hold_seated = 0.3f;
   const std::vector<unsigned char> gentle = deploy::serialize(data);
   deploy::PolicyData read;
   ASSERT_EQ(deploy::parse(gentle.data(), gentle.size(), read), deploy::Status::ok);
@@ -216,12 +218,13 @@ TEST(Deploy, TheBaseTuningRoundTripsAndOlderFilesActWithTheGreedyLawsOwn) {
   EXPECT_EQ(read.greedy.approach_gain, 3.0f);
   EXPECT_EQ(read.greedy.closing_cap, 0.2f);
   EXPECT_EQ(read.greedy.loaded_hold, 0.7f);
+  EXPECT_EQ(read.greedy.loaded_hold_seated, 0.3f);
 
   // Version 2 had five greedy constants, version 3 six (the gain), version 4 seven (the lead),
-  // version 5 eight (the approach gain), version 6 nine (the closing cap).
+  // version 5 eight (the approach gain), version 6 nine (the closing cap), version 7 ten (the hold).
   const std::vector<std::vector<unsigned char>> older = {as_older_version(plain, 2, 5), as_older_version(plain, 3, 6),
                                                          as_older_version(plain, 4, 7), as_older_version(plain, 5, 8),
-                                                         as_older_version(plain, 6, 9)};
+                                                         as_older_version(plain, 6, 9), as_older_version(plain, 7, 10)};
   std::vector<float> observation(static_cast<std::size_t>(loaded(plain).observation_size()), 0.0f), a(3), b(3);
   observation[obs::kGoal] = 0.3f;
   observation[obs::kOwnSize + obs::kSlotIsChild] = 1.0f;
@@ -233,6 +236,7 @@ TEST(Deploy, TheBaseTuningRoundTripsAndOlderFilesActWithTheGreedyLawsOwn) {
     EXPECT_EQ(read.greedy.approach_gain, 2.0f);
     EXPECT_EQ(read.greedy.closing_cap, 0.0f);
     EXPECT_EQ(read.greedy.loaded_hold, 0.0f);
+    EXPECT_EQ(read.greedy.loaded_hold_seated, 1.0f);
     loaded(old).act(observation.data(), b.data());
     EXPECT_EQ(a, b) << "version " << int(old[4]) << " acts as today's file with the law's own constants";
   }
@@ -260,6 +264,10 @@ TEST(Deploy, TheBaseTuningRoundTripsAndOlderFilesActWithTheGreedyLawsOwn) {
     const std::vector<unsigned char> overheld = deploy::serialize(data);
     EXPECT_EQ(deploy::parse(overheld.data(), overheld.size(), read), deploy::Status::corrupt) << hold;
   }
+  data.greedy.loaded_hold = 0.5f;
+  data.greedy.loaded_hold_seated = 2.0f;
+  const std::vector<unsigned char> overseated = deploy::serialize(data);
+  EXPECT_EQ(deploy::parse(overseated.data(), overseated.size(), read), deploy::Status::corrupt);
 }
 
 }  // namespace

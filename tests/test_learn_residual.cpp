@@ -238,6 +238,7 @@ TEST(Residual, AnUntrainedPolicyOnAGentlerBaseActsAsTheLawWithThatTuning) {
   s.learn.base_approach_gain = 3.0;
   s.learn.base_closing_cap = 0.2;
   s.learn.base_loaded_hold = 0.5;
+  s.learn.base_loaded_hold_seated = 0.5;
   const fs::path dir = untrained(s, "untrained_gentle");
   PolicyController policy(dir.string(), true, 0);
   EXPECT_EQ(policy.settings().learn.base_loaded_gain, 0.4) << "the gain is read back from the run";
@@ -245,16 +246,17 @@ TEST(Residual, AnUntrainedPolicyOnAGentlerBaseActsAsTheLawWithThatTuning) {
   EXPECT_EQ(policy.settings().learn.base_approach_gain, 3.0) << "and the approach gain";
   EXPECT_EQ(policy.settings().learn.base_closing_cap, 0.2) << "and the closing cap";
   EXPECT_EQ(policy.settings().learn.base_loaded_hold, 0.5) << "and the loaded hold";
+  EXPECT_EQ(policy.settings().learn.base_loaded_hold_seated, 0.5) << "and its share on the target parent";
   deploy::Policy exported;
   const std::vector<unsigned char> bytes = deploy::serialize(export_policy(policy, 0));
   ASSERT_EQ(exported.load(bytes.data(), bytes.size()), deploy::Status::ok);
 
   auto task = std::make_shared<const Task>(make_task(s.env.task, s.env.world.radius));
   Env env(task, s.env);
-  const deploy::GreedyParameters gentle = greedy_parameters(s.env.world, {0.4, 0.5, 3.0, 0.2, 0.5}),
+  const deploy::GreedyParameters gentle = greedy_parameters(s.env.world, {0.4, 0.5, 3.0, 0.2, 0.5, 0.5}),
                                  no_approach =
-                                     greedy_parameters(s.env.world, {0.4, 0.5, deploy::kGreedyGain, 0.2, 0.5}),
-                                 no_cap = greedy_parameters(s.env.world, {0.4, 0.5, 3.0, 0.0, 0.5}),
+                                     greedy_parameters(s.env.world, {0.4, 0.5, deploy::kGreedyGain, 0.2, 0.5, 0.5}),
+                                 no_cap = greedy_parameters(s.env.world, {0.4, 0.5, 3.0, 0.0, 0.5, 0.5}),
                                  no_hold = greedy_parameters(s.env.world, {0.4, 0.5, 3.0, 0.2}),
                                  plain = greedy_parameters(s.env.world);
   std::vector<float> actions(static_cast<std::size_t>(env.size()) * Env::kActionSize), law(Env::kActionSize),
@@ -323,6 +325,11 @@ TEST(Residual, ABaseTuningOutsideItsRangeOrWithoutAGreedyBaseIsRefused) {
     EXPECT_THAT(error_of([&] { validate(s.learn); }), HasSubstr("learn.base_loaded_hold")) << hold;
   }
   s.learn.base_loaded_hold = 1.0;
+  for (const double seated : {-0.1, 1.5, std::nan("")}) {
+    s.learn.base_loaded_hold_seated = seated;
+    EXPECT_THAT(error_of([&] { validate(s.learn); }), HasSubstr("learn.base_loaded_hold_seated")) << seated;
+  }
+  s.learn.base_loaded_hold_seated = 1.0;
   s.learn.base = BaseController::none;
   EXPECT_THAT(error_of([&] { validate(s.learn); }), HasSubstr("learn.base_loaded_hold")) << "a hold without a base";
   s.learn.base = BaseController::greedy;

@@ -50,6 +50,11 @@ struct GreedyParameters {
   /// pushes them in: a latch breaks under either, and a loaded module's break splits the
   /// shape (SPEC §5). The start shape then comes apart more from its leaves inwards.
   float loaded_hold = 0.0f;
+  /// In [0, 1]; 1 keeps the whole hold. The share of p.loaded_hold that a loaded module keeps
+  /// while it sits on its target parent (learn.base_loaded_hold_seated): such a module stays
+  /// where it is and its latch is a target link, and below 1 it moves more freely with its
+  /// subtree.
+  float loaded_hold_seated = 1.0f;
 };
 
 /// The line from a module to a sensed neighbour: its unit vector n, the centre distance, and
@@ -95,18 +100,17 @@ inline void cap_closing_speeds(const float* observation, std::size_t neighbours,
   }
 }
 
-/// Takes from `desired` (m/s, the module's own frame) p.loaded_hold of its difference from
-/// each linked neighbour's sensed velocity along the line between them, one link after
-/// another, nearest first: a module that holds children moves with its parent and its
-/// children along their latches, so it neither pulls a latch apart nor pushes it in.
-inline void hold_links(const float* observation, std::size_t neighbours, const GreedyParameters& p,
-                       const double* velocity, double* desired) {
+/// Takes from `desired` (m/s, the module's own frame) `hold` of its difference from each
+/// linked neighbour's sensed velocity along the line between them, one link after another,
+/// nearest first: a module that holds children moves with its parent and its children along
+/// their latches, so it neither pulls a latch apart nor pushes it in.
+inline void hold_links(const float* observation, std::size_t neighbours, double hold, const double* velocity,
+                       double* desired) {
   for (std::size_t s = 0; s < neighbours; ++s) {
     const float* slot = observation + obs::kOwnSize + s * obs::kNeighbourSize;
     LineToNeighbour line;
     if ((slot[obs::kSlotIsParent] < 0.5f && slot[obs::kSlotIsChild] < 0.5f) || !line_to(slot, velocity, line)) continue;
-    const double held =
-        static_cast<double>(p.loaded_hold) * (desired[0] * line.nx + desired[1] * line.ny - line.neighbour_along);
+    const double held = hold * (desired[0] * line.nx + desired[1] * line.ny - line.neighbour_along);
     desired[0] -= held * line.nx;
     desired[1] -= held * line.ny;
   }
@@ -121,7 +125,7 @@ inline void hold_links(const float* observation, std::size_t neighbours, const G
 /// p.loaded_gain of the force. With p.speed_lead > 0 the desired speed is at most the
 /// module's own speed plus p.speed_lead; near the goal it is p.approach_gain x the distance.
 /// With p.loaded_hold > 0 a module that holds children moves more with its links along
-/// them (hold_links); with p.closing_cap > 0 the desired velocity is capped
+/// them (hold_links), by p.loaded_hold_seated of it on its target parent; with p.closing_cap > 0 the desired velocity is capped
 /// towards unlinked neighbours (cap_closing_speeds).
 inline void greedy_action(const float* observation, std::size_t neighbours, const GreedyParameters& p,
                           float* action) {
@@ -143,7 +147,9 @@ inline void greedy_action(const float* observation, std::size_t neighbours, cons
   }
   const double speed = distance > 1e-9 ? desired_speed / distance : 0.0;
   double desired[2] = {gx * speed, gy * speed};
-  if (p.loaded_hold > 0.0f && has_children) hold_links(observation, neighbours, p, velocity, desired);
+  const bool parent_is_target = observation[obs::kParentIsTarget] > 0.5f;
+  const double hold = static_cast<double>(p.loaded_hold) * (parent_is_target ? p.loaded_hold_seated : 1.0f);
+  if (hold > 0.0 && has_children) hold_links(observation, neighbours, hold, velocity, desired);
   if (p.closing_cap > 0.0f) cap_closing_speeds(observation, neighbours, p, velocity, desired);
   for (int c = 0; c < 2; ++c) {
     const double force = p.mass * (p.linear_damping * desired[c] + kGreedyTracking * (desired[c] - velocity[c]));
@@ -151,7 +157,6 @@ inline void greedy_action(const float* observation, std::size_t neighbours, cons
   }
 
   const bool latched = observation[obs::kLatched] > 0.5f;
-  const bool parent_is_target = observation[obs::kParentIsTarget] > 0.5f;
   const double tx = observation[obs::kTargetParent], ty = observation[obs::kTargetParent + 1];
   const bool touches_target_parent = observation[obs::kTargetParentNear] > 0.5f &&
                                      std::sqrt(tx * tx + ty * ty) <= static_cast<double>(p.touch_distance);

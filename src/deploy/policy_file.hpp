@@ -47,9 +47,9 @@ inline const char* describe(Status s) {
 inline constexpr char kMagic[4] = {'F', 'F', 'R', 'P'};
 /// Version 2 added the base controller, version 3 the greedy law's loaded gain, version 4
 /// its speed lead, version 5 its approach gain, version 6 its closing cap, version 7 its
-/// loaded hold; older files are still read, the constants they lack being the law's own (no
+/// loaded hold, version 8 the hold's share on the target parent; older files are still read, the constants they lack being the law's own (no
 /// base in version 1).
-inline constexpr std::uint32_t kVersion = 7;
+inline constexpr std::uint32_t kVersion = 8;
 /// Sizes beyond these are refused as corrupt before anything is allocated.
 inline constexpr std::uint32_t kMaxWidth = 1u << 16;
 inline constexpr std::uint32_t kMaxLayers = 16;
@@ -130,13 +130,13 @@ template <class Parameters>
 inline auto greedy_fields(Parameters& g) {
   return std::array{&g.v_max,       &g.mass,       &g.linear_damping, &g.f_max,        &g.touch_distance,
                     &g.loaded_gain, &g.speed_lead, &g.approach_gain,  &g.closing_cap,
-                    &g.loaded_hold};
+                    &g.loaded_hold, &g.loaded_hold_seated};
 }
 
 }  // namespace detail
 
 /// The file's bytes for `data`: magic, version, the eight sizes, the base (and with the
-/// greedy base its ten constants), the module count, the coordination values, each
+/// greedy base its eleven constants), the module count, the coordination values, each
 /// layer's weights and biases, then the checksum of all before.
 inline std::vector<unsigned char> serialize(const PolicyData& data) {
   std::vector<unsigned char> out(kMagic, kMagic + 4);
@@ -194,7 +194,8 @@ inline Status parse(const unsigned char* bytes, std::size_t size, PolicyData& da
                           !(data.greedy.speed_lead >= 0.0f && data.greedy.speed_lead <= 1e3f) ||
                           !(data.greedy.approach_gain > 0.0f && data.greedy.approach_gain <= 1e3f) ||
                           !(data.greedy.closing_cap >= 0.0f && data.greedy.closing_cap <= 1e3f) ||
-                          !(data.greedy.loaded_hold >= 0.0f && data.greedy.loaded_hold <= 1.0f)))) {
+                          !(data.greedy.loaded_hold >= 0.0f && data.greedy.loaded_hold <= 1.0f) ||
+                          !(data.greedy.loaded_hold_seated >= 0.0f && data.greedy.loaded_hold_seated <= 1.0f)))) {
     return Status::corrupt;
   }
   if (!in.floats(data.coordination, modules)) return Status::truncated;

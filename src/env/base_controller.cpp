@@ -12,7 +12,8 @@ deploy::GreedyParameters greedy_parameters(const WorldSettings& w, const BaseTun
           static_cast<float>(w.linear_damping), static_cast<float>(w.f_max),
           static_cast<float>(2.0 * w.radius + w.c_tol), static_cast<float>(tuning.loaded_gain),
           static_cast<float>(tuning.speed_lead), static_cast<float>(tuning.approach_gain),
-          static_cast<float>(tuning.closing_cap), static_cast<float>(tuning.loaded_hold)};
+          static_cast<float>(tuning.closing_cap), static_cast<float>(tuning.loaded_hold),
+          static_cast<float>(tuning.loaded_hold_seated)};
 }
 
 ActionMap::ActionMap(BaseController base, const BaseTuning& tuning, const EnvSettings& settings)

@@ -24,6 +24,7 @@ struct BaseTuning {
   double approach_gain = deploy::kGreedyGain;  ///< learn.base_approach_gain: 1/s, desired speed per metre near the goal
   double closing_cap = 0.0;  ///< learn.base_closing_cap: m/s a module may close on an unlinked one at contact; 0: no cap
   double loaded_hold = 0.0;  ///< learn.base_loaded_hold: share of a loaded module's strain on its links held; 0: none
+  double loaded_hold_seated = 1.0;  ///< learn.base_loaded_hold_seated: share of the hold kept on the target parent
 };
 
 /// The greedy law's constants for these world settings, tuned by `tuning`.

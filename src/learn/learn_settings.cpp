@@ -21,6 +21,7 @@ struct LearnSettingsFields {
     visit("learn", "base_approach_gain", l.base_approach_gain);
     visit("learn", "base_closing_cap", l.base_closing_cap);
     visit("learn", "base_loaded_hold", l.base_loaded_hold);
+    visit("learn", "base_loaded_hold_seated", l.base_loaded_hold_seated);
     visit("learn", "steps", l.steps);
     visit("learn", "worlds", l.worlds);
     visit("learn", "env_threads", l.env_threads);
@@ -84,11 +85,14 @@ void validate(const LearnSettings& s) {
           s.base_closing_cap);
   require(s.base_loaded_hold >= 0 && s.base_loaded_hold <= 1, "base_loaded_hold", "must be in [0, 1]",
           s.base_loaded_hold);
+  require(s.base_loaded_hold_seated >= 0 && s.base_loaded_hold_seated <= 1, "base_loaded_hold_seated",
+          "must be in [0, 1]", s.base_loaded_hold_seated);
   for (const auto& [key, departs] : {std::pair{"base_loaded_gain", s.base_loaded_gain != 1.0},
                                      std::pair{"base_speed_lead", s.base_speed_lead != 0.0},
                                      std::pair{"base_approach_gain", s.base_approach_gain != deploy::kGreedyGain},
                                      std::pair{"base_closing_cap", s.base_closing_cap != 0.0},
-                                     std::pair{"base_loaded_hold", s.base_loaded_hold != 0.0}}) {
+                                     std::pair{"base_loaded_hold", s.base_loaded_hold != 0.0},
+                                     std::pair{"base_loaded_hold_seated", s.base_loaded_hold_seated != 1.0}}) {
     if (departs && s.base != BaseController::greedy) {
       throw Error(std::string("setting 'learn.") + key + "' tunes the greedy base and needs learn.base = greedy (it is " +
                   name_of(s.base) + ")");
@@ -148,7 +152,8 @@ RunSettings run_settings_from_json(const nlohmann::json& j) {
 }
 
 BaseTuning base_tuning(const LearnSettings& s) {
-  return {s.base_loaded_gain, s.base_speed_lead, s.base_approach_gain, s.base_closing_cap, s.base_loaded_hold};
+  return {s.base_loaded_gain, s.base_speed_lead, s.base_approach_gain, s.base_closing_cap, s.base_loaded_hold,
+          s.base_loaded_hold_seated};
 }
 
 nlohmann::json with_settings_added_since(nlohmann::json j) {

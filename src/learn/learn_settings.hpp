@@ -59,6 +59,10 @@ struct LearnSettings {
   /// takes off, so it strains its latches less; 0 is the greedy law (docs/learning.md,
   /// round 36 of docs/results.md).
   double base_loaded_hold = 0.0;
+  /// With learn.base = greedy: the share, in [0, 1], of learn.base_loaded_hold that a loaded
+  /// module keeps while it sits on its target parent; 1 is the whole hold (docs/learning.md,
+  /// round 37 of docs/results.md).
+  double base_loaded_hold_seated = 1.0;
   double alpha = 0.0;         ///< the frozen alpha of fixed-alpha, in [-1, 1]
   std::int64_t steps = 2'000'000;  ///< budget in agent-steps
   int worlds = 16;            ///< environments stepped together
@@ -127,7 +131,7 @@ struct RunSettings {
 /// Throws Error naming the first setting out of range or unknown.
 void validate(const LearnSettings& s);
 /// The greedy base's tuning these settings name (learn.base_loaded_gain, base_speed_lead,
-/// base_approach_gain, base_closing_cap, base_loaded_hold).
+/// base_approach_gain, base_closing_cap, base_loaded_hold, base_loaded_hold_seated).
 BaseTuning base_tuning(const LearnSettings& s);
 /// {"world": ..., ..., "learn": {...}}: the environment's sections plus "learn".
 nlohmann::json run_settings_to_json(const RunSettings& s);
