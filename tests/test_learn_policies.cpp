@@ -28,6 +28,8 @@ struct Shipped {
   double speed_lead = 0.0;    ///< learn.base_speed_lead it was trained with (round 18)
   double closing_cap = 0.0;   ///< learn.base_closing_cap it was trained with (round 21)
   double conflict_cost = 3.0; ///< reward.c_c it was trained with (round 33: 20 for its last 4M)
+  double loaded_hold = 0.0;   ///< learn.base_loaded_hold it was trained with (round 37)
+  double loaded_hold_seated = 1.0; ///< learn.base_loaded_hold_seated it was trained with (round 37)
 };
 
 class ShippedPolicy : public ::testing::TestWithParam<Shipped> {};
@@ -51,6 +53,8 @@ TEST_P(ShippedPolicy, LoadsAndReachesItsCongruence) {
   EXPECT_EQ(policy.settings().learn.base_speed_lead, shipped.speed_lead);
   EXPECT_EQ(policy.settings().learn.base_closing_cap, shipped.closing_cap);
   EXPECT_EQ(policy.settings().env.reward.c_c, shipped.conflict_cost);
+  EXPECT_EQ(policy.settings().learn.base_loaded_hold, shipped.loaded_hold);
+  EXPECT_EQ(policy.settings().learn.base_loaded_hold_seated, shipped.loaded_hold_seated);
   auto task = std::make_shared<const Task>(make_task(s.task, s.world.radius));
   const RolloutResult r = run_rollout(task, s, policy, {.episodes = 5, .seed = 11, .record = false}, false);
   EXPECT_GE(r.summary.congruence.mean, shipped.congruence_floor);
