@@ -296,40 +296,33 @@ TEST(Residual, AnUntrainedPolicyOnAGentlerBaseActsAsTheLawWithThatTuning) {
 
 TEST(Residual, ABaseTuningOutsideItsRangeOrWithoutAGreedyBaseIsRefused) {
   RunSettings s = tiny("appo", "greedy", 6);
-  for (const double gain : {0.0, -0.5, 1.5}) {
-    s.learn.base_loaded_gain = gain;
-    EXPECT_THAT(error_of([&] { validate(s.learn); }), HasSubstr("learn.base_loaded_gain")) << gain;
-  }
-  s.learn.base_loaded_gain = 1.0;
-  for (const double lead : {-0.1, 2e3, std::nan("")}) {
-    s.learn.base_speed_lead = lead;
-    EXPECT_THAT(error_of([&] { validate(s.learn); }), HasSubstr("learn.base_speed_lead")) << lead;
-  }
-  s.learn.base_speed_lead = 0.0;
-  for (const double approach : {0.0, -1.0, 2e3, std::nan("")}) {
-    s.learn.base_approach_gain = approach;
-    EXPECT_THAT(error_of([&] { validate(s.learn); }), HasSubstr("learn.base_approach_gain")) << approach;
-  }
-  s.learn.base_approach_gain = 2.0;
-  for (const double cap : {-0.1, 2e3, std::nan("")}) {
-    s.learn.base_closing_cap = cap;
-    EXPECT_THAT(error_of([&] { validate(s.learn); }), HasSubstr("learn.base_closing_cap")) << cap;
+  struct Range {
+    const char* key;
+    double LearnSettings::*field;
+    std::vector<double> outside;
+  };
+  const Range ranges[] = {{"learn.base_loaded_gain", &LearnSettings::base_loaded_gain, {0.0, -0.5, 1.5}},
+                          {"learn.base_speed_lead", &LearnSettings::base_speed_lead, {-0.1, 2e3, std::nan("")}},
+                          {"learn.base_approach_gain", &LearnSettings::base_approach_gain,
+                           {0.0, -1.0, 2e3, std::nan("")}},
+                          {"learn.base_closing_cap", &LearnSettings::base_closing_cap, {-0.1, 2e3, std::nan("")}},
+                          {"learn.base_loaded_hold", &LearnSettings::base_loaded_hold, {-0.1, 1.5, std::nan("")}},
+                          {"learn.base_loaded_hold_seated", &LearnSettings::base_loaded_hold_seated,
+                           {-0.1, 1.5, std::nan("")}}};
+  for (const Range& range : ranges) {
+    const double law = s.learn.*range.field;
+    for (const double value : range.outside) {
+      s.learn.*range.field = value;
+      EXPECT_THAT(error_of([&] { validate(s.learn); }), HasSubstr(range.key)) << value;
+    }
+    s.learn.*range.field = law;
   }
   s.learn.base_closing_cap = 0.2;
   s.learn.base = BaseController::none;
   EXPECT_THAT(error_of([&] { validate(s.learn); }), HasSubstr("learn.base_closing_cap")) << "a cap without a base";
   s.learn.base = BaseController::greedy;
   s.learn.base_closing_cap = 0.0;
-  for (const double hold : {-0.1, 1.5, std::nan("")}) {
-    s.learn.base_loaded_hold = hold;
-    EXPECT_THAT(error_of([&] { validate(s.learn); }), HasSubstr("learn.base_loaded_hold")) << hold;
-  }
   s.learn.base_loaded_hold = 1.0;
-  for (const double seated : {-0.1, 1.5, std::nan("")}) {
-    s.learn.base_loaded_hold_seated = seated;
-    EXPECT_THAT(error_of([&] { validate(s.learn); }), HasSubstr("learn.base_loaded_hold_seated")) << seated;
-  }
-  s.learn.base_loaded_hold_seated = 1.0;
   s.learn.base = BaseController::none;
   EXPECT_THAT(error_of([&] { validate(s.learn); }), HasSubstr("learn.base_loaded_hold")) << "a hold without a base";
   s.learn.base = BaseController::greedy;

@@ -125,8 +125,9 @@ inline void hold_links(const float* observation, std::size_t neighbours, double 
 /// p.loaded_gain of the force. With p.speed_lead > 0 the desired speed is at most the
 /// module's own speed plus p.speed_lead; near the goal it is p.approach_gain x the distance.
 /// With p.loaded_hold > 0 a module that holds children moves more with its links along
-/// them (hold_links), by p.loaded_hold_seated of it on its target parent; with p.closing_cap > 0 the desired velocity is capped
-/// towards unlinked neighbours (cap_closing_speeds).
+/// them (hold_links), by p.loaded_hold_seated of it on its target parent; with
+/// p.closing_cap > 0 the desired velocity is capped towards unlinked neighbours
+/// (cap_closing_speeds).
 inline void greedy_action(const float* observation, std::size_t neighbours, const GreedyParameters& p,
                           float* action) {
   bool has_children = false;
