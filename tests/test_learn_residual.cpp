@@ -31,8 +31,8 @@ namespace {
 
 using namespace ffr;
 namespace fs = std::filesystem;
-using ::testing::HasSubstr;
 using ffr::test::error_of;
+using ::testing::HasSubstr;
 
 fs::path scratch(const std::string& name) { return test::scratch_dir("residual", name); }
 
@@ -182,8 +182,8 @@ TEST(Residual, InitFromCopiesTheNetworksAcrossModuleCounts) {
   const InitializedParts parts = target.init_from(source.string() + "/checkpoint.pt");
   EXPECT_TRUE(parts.critics);
   EXPECT_FALSE(parts.coordination) << "12 modules' alphas do not fit 6 modules";
-  EXPECT_TRUE(all_equal(parameters_of(trained.actor()->parameters()),
-                        parameters_of(target.learner().actor()->parameters())));
+  EXPECT_TRUE(
+      all_equal(parameters_of(trained.actor()->parameters()), parameters_of(target.learner().actor()->parameters())));
 
   Trainer other_method(tiny("mfppo", "greedy", 12), 8, scratch("init_mfppo").string());
   EXPECT_FALSE(other_method.init_from(source.string() + "/checkpoint.pt").critics)
@@ -227,7 +227,8 @@ TEST(Residual, ACheckpointWrittenBeforeResidualControlActsAlone) {
   info.rng_state = rng.str();
   write_checkpoint((dir / "checkpoint.pt").string(), info, t.learner());
   PolicyController old(dir.string(), true, 0);
-  EXPECT_EQ(old.settings().learn.base, BaseController::none) << "not today's default, " << name_of(LearnSettings{}.base);
+  EXPECT_EQ(old.settings().learn.base, BaseController::none)
+      << "not today's default, " << name_of(LearnSettings{}.base);
   fs::remove_all(dir);
 }
 
@@ -297,49 +298,33 @@ TEST(Residual, AnUntrainedPolicyOnAGentlerBaseActsAsTheLawWithThatTuning) {
 TEST(Residual, ABaseTuningOutsideItsRangeOrWithoutAGreedyBaseIsRefused) {
   RunSettings s = tiny("appo", "greedy", 6);
   struct Range {
-    const char* key;
+    const char* key;  // quoted as the message quotes it, so that a key is not matched by a longer one
     double LearnSettings::*field;
     std::vector<double> outside;
+    double tuned;  // inside the range and away from the greedy law's own value
   };
-  const Range ranges[] = {{"learn.base_loaded_gain", &LearnSettings::base_loaded_gain, {0.0, -0.5, 1.5}},
-                          {"learn.base_speed_lead", &LearnSettings::base_speed_lead, {-0.1, 2e3, std::nan("")}},
-                          {"learn.base_approach_gain", &LearnSettings::base_approach_gain,
-                           {0.0, -1.0, 2e3, std::nan("")}},
-                          {"learn.base_closing_cap", &LearnSettings::base_closing_cap, {-0.1, 2e3, std::nan("")}},
-                          {"learn.base_loaded_hold", &LearnSettings::base_loaded_hold, {-0.1, 1.5, std::nan("")}},
-                          {"learn.base_loaded_hold_seated", &LearnSettings::base_loaded_hold_seated,
-                           {-0.1, 1.5, std::nan("")}}};
+  const Range ranges[] = {
+      {"'learn.base_loaded_gain'", &LearnSettings::base_loaded_gain, {0.0, -0.5, 1.5}, 0.4},
+      {"'learn.base_speed_lead'", &LearnSettings::base_speed_lead, {-0.1, 2e3, std::nan("")}, 0.5},
+      {"'learn.base_approach_gain'", &LearnSettings::base_approach_gain, {0.0, -1.0, 2e3, std::nan("")}, 3.0},
+      {"'learn.base_closing_cap'", &LearnSettings::base_closing_cap, {-0.1, 2e3, std::nan("")}, 0.2},
+      {"'learn.base_loaded_hold'", &LearnSettings::base_loaded_hold, {-0.1, 1.5, std::nan("")}, 1.0},
+      {"'learn.base_loaded_hold_seated'", &LearnSettings::base_loaded_hold_seated, {-0.1, 1.5, std::nan("")}, 0.0}};
   for (const Range& range : ranges) {
     const double law = s.learn.*range.field;
     for (const double value : range.outside) {
       s.learn.*range.field = value;
       EXPECT_THAT(error_of([&] { validate(s.learn); }), HasSubstr(range.key)) << value;
     }
+    s.learn.*range.field = range.tuned;
+    EXPECT_NO_THROW(validate(s.learn)) << range.key;
+    s.learn.base = BaseController::none;
+    const std::string without_base = error_of([&] { validate(s.learn); });
+    EXPECT_THAT(without_base, HasSubstr(range.key)) << "a tuning without a base";
+    EXPECT_THAT(without_base, HasSubstr("learn.base = greedy"));
+    s.learn.base = BaseController::greedy;
     s.learn.*range.field = law;
   }
-  s.learn.base_closing_cap = 0.2;
-  s.learn.base = BaseController::none;
-  EXPECT_THAT(error_of([&] { validate(s.learn); }), HasSubstr("learn.base_closing_cap")) << "a cap without a base";
-  s.learn.base = BaseController::greedy;
-  s.learn.base_closing_cap = 0.0;
-  s.learn.base_loaded_hold = 1.0;
-  s.learn.base = BaseController::none;
-  EXPECT_THAT(error_of([&] { validate(s.learn); }), HasSubstr("learn.base_loaded_hold")) << "a hold without a base";
-  s.learn.base = BaseController::greedy;
-  s.learn.base_loaded_hold = 0.0;
-  s.learn.base_speed_lead = 0.5;
-  s.learn.base_approach_gain = 3.0;
-  EXPECT_NO_THROW(validate(s.learn));
-  s.learn.base = BaseController::none;
-  EXPECT_THAT(error_of([&] { validate(s.learn); }), HasSubstr("learn.base_speed_lead")) << "a speed lead without a base";
-  s.learn.base_speed_lead = 0.0;
-  EXPECT_THAT(error_of([&] { validate(s.learn); }), HasSubstr("learn.base_approach_gain"))
-      << "an approach gain without a base";
-  s.learn.base_approach_gain = 2.0;
-  s.learn.base_loaded_gain = 0.4;
-  const std::string without_base = error_of([&] { validate(s.learn); });
-  EXPECT_THAT(without_base, HasSubstr("learn.base_loaded_gain")) << "a loaded gain without a base";
-  EXPECT_THAT(without_base, HasSubstr("learn.base = greedy"));
 }
 
 TEST(Residual, UnknownBaseAndWarmStartOnAResidualAreRefused) {

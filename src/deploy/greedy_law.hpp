@@ -128,8 +128,7 @@ inline void hold_links(const float* observation, std::size_t neighbours, double 
 /// them (hold_links), by p.loaded_hold_seated of it on its target parent; with
 /// p.closing_cap > 0 the desired velocity is capped towards unlinked neighbours
 /// (cap_closing_speeds).
-inline void greedy_action(const float* observation, std::size_t neighbours, const GreedyParameters& p,
-                          float* action) {
+inline void greedy_action(const float* observation, std::size_t neighbours, const GreedyParameters& p, float* action) {
   bool has_children = false;
   bool target_parent_is_child = false;
   for (std::size_t s = 0; s < neighbours; ++s) {
