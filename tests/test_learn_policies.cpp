@@ -22,14 +22,14 @@ struct Shipped {
   int modules;
   double congruence_floor;  ///< a margin below the MC these 5 episodes gave when it was shipped
   double break_cost;        ///< reward.c_b it was trained with (docs/results.md: rounds 7, 10 and 11)
-  double away_cost;         ///< reward.c_a it was trained with (rounds 6, 7 and 18)
+  double away_cost;         ///< reward.c_a it was trained with (rounds 6, 7, 18 and 39)
   double loaded_gain = 1.0; ///< learn.base_loaded_gain it was trained with (round 12)
   double approach_gain = 2.0; ///< learn.base_approach_gain it was trained with (rounds 15, 16)
   double speed_lead = 0.0;    ///< learn.base_speed_lead it was trained with (round 18)
   double closing_cap = 0.0;   ///< learn.base_closing_cap it was trained with (round 21)
   double conflict_cost = 3.0; ///< reward.c_c it was trained with (round 33: 20 for its last 4M)
-  double loaded_hold = 0.0;   ///< learn.base_loaded_hold it was trained with (round 37)
-  double loaded_hold_seated = 1.0; ///< learn.base_loaded_hold_seated it was trained with (round 37)
+  double loaded_hold = 0.0;   ///< learn.base_loaded_hold it was trained with (round 39)
+  double loaded_hold_seated = 1.0; ///< learn.base_loaded_hold_seated it was trained with (round 39)
 };
 
 class ShippedPolicy : public ::testing::TestWithParam<Shipped> {};
@@ -64,9 +64,10 @@ TEST_P(ShippedPolicy, LoadsAndReachesItsCongruence) {
 // gain 0.4), 15 (N = 64 r2phi) and 16 (N = 32 r2a), the last two with the approach gain 3,
 // 18 (N = 64 r2t: the speed lead 0.5, the approach gain 4 and the away cost 0.4), 21
 // (N = 20: the closing cap 0.2) and 33 (N = 64 r2a: the closing cap 0.1 and the away cost
-// 0.4, 4M agent-steps continued for 4M more at c_c = 20) of the controller study
+// 0.4, 4M agent-steps continued for 4M more at c_c = 20) and 39 (N = 32 r2phi: the hold 1 off
+// the target parent, the closing cap 0.2 and the away cost 0.025) of the controller study
 // (docs/results.md), trained on the corrected greedy law;
-// every one gave MC 100 on these 5 episodes when it was shipped, but appo-r2phi-n32 (92.3;
+// every one gave MC 100 on these 5 episodes when it was shipped, but appo-r2phi-n32 (99.4;
 // greedy's MC on r2phi at N = 32 is 92.0) and appo-r2phi-n64 (95.3; greedy's MC there is
 // 88.5).
 INSTANTIATE_TEST_SUITE_P(Tasks, ShippedPolicy,
@@ -78,7 +79,7 @@ INSTANTIATE_TEST_SUITE_P(Tasks, ShippedPolicy,
                                            Shipped{"appo-r2phi-n20", "r2phi", 20, 99.0, 3.0, 0.05, 1.0, 2.0, 0.0, 0.2},
                                            Shipped{"appo-r2t-n32", "r2t", 32, 99.0, 3.0, 0.05},
                                            Shipped{"appo-r2a-n32", "r2a", 32, 98.0, 3.0, 0.05, 1.0, 3.0},
-                                           Shipped{"appo-r2phi-n32", "r2phi", 32, 91.0, 3.0, 0.05},
+                                           Shipped{"appo-r2phi-n32", "r2phi", 32, 98.0, 3.0, 0.025, 1.0, 2.0, 0.0, 0.2, 3.0, 1.0, 0.0},
                                            Shipped{"appo-r2t-n64", "r2t", 64, 98.0, 3.0, 0.4, 1.0, 4.0, 0.5},
                                            Shipped{"appo-r2a-n64", "r2a", 64, 98.0, 3.0, 0.4, 1.0, 2.0, 0.0, 0.1, 20.0},
                                            Shipped{"appo-r2phi-n64", "r2phi", 64, 93.0, 3.0, 0.05, 1.0, 3.0}),
