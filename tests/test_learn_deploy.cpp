@@ -243,31 +243,27 @@ TEST(Deploy, TheBaseTuningRoundTripsAndOlderFilesActWithTheGreedyLawsOwn) {
   loaded(gentle).act(observation.data(), b.data());
   EXPECT_NE(a[0], b[0]) << "a module holding a child drives otherwise under the tuning";
 
-  data.greedy.loaded_gain = 0.0f;
-  const std::vector<unsigned char> stalled = deploy::serialize(data);
-  EXPECT_EQ(deploy::parse(stalled.data(), stalled.size(), read), deploy::Status::corrupt);
-  data.greedy.loaded_gain = 1.0f;
-  data.greedy.speed_lead = -0.5f;
-  const std::vector<unsigned char> backwards = deploy::serialize(data);
-  EXPECT_EQ(deploy::parse(backwards.data(), backwards.size(), read), deploy::Status::corrupt);
-  data.greedy.speed_lead = 0.0f;
-  data.greedy.approach_gain = 0.0f;
-  const std::vector<unsigned char> unapproaching = deploy::serialize(data);
-  EXPECT_EQ(deploy::parse(unapproaching.data(), unapproaching.size(), read), deploy::Status::corrupt);
-  data.greedy.approach_gain = 2.0f;
-  data.greedy.closing_cap = -0.2f;
-  const std::vector<unsigned char> repelling = deploy::serialize(data);
-  EXPECT_EQ(deploy::parse(repelling.data(), repelling.size(), read), deploy::Status::corrupt);
-  data.greedy.closing_cap = 0.0f;
-  for (const float hold : {-0.1f, 1.5f}) {
-    data.greedy.loaded_hold = hold;
-    const std::vector<unsigned char> overheld = deploy::serialize(data);
-    EXPECT_EQ(deploy::parse(overheld.data(), overheld.size(), read), deploy::Status::corrupt) << hold;
+  // Each constant outside its range makes the file corrupt: a gain of 0 stalls a loaded module,
+  // a negative lead or cap runs backwards, and a hold or its share is a fraction.
+  struct Outside {
+    float deploy::GreedyParameters::*field;
+    std::vector<float> values;
+  };
+  const Outside outside[] = {{&deploy::GreedyParameters::loaded_gain, {0.0f}},
+                             {&deploy::GreedyParameters::speed_lead, {-0.5f}},
+                             {&deploy::GreedyParameters::approach_gain, {0.0f}},
+                             {&deploy::GreedyParameters::closing_cap, {-0.2f}},
+                             {&deploy::GreedyParameters::loaded_hold, {-0.1f, 1.5f}},
+                             {&deploy::GreedyParameters::loaded_hold_seated, {-0.1f, 2.0f}}};
+  for (const Outside& constant : outside) {
+    const float law = data.greedy.*constant.field;
+    for (const float value : constant.values) {
+      data.greedy.*constant.field = value;
+      const std::vector<unsigned char> bad = deploy::serialize(data);
+      EXPECT_EQ(deploy::parse(bad.data(), bad.size(), read), deploy::Status::corrupt) << value;
+    }
+    data.greedy.*constant.field = law;
   }
-  data.greedy.loaded_hold = 0.5f;
-  data.greedy.loaded_hold_seated = 2.0f;
-  const std::vector<unsigned char> overseated = deploy::serialize(data);
-  EXPECT_EQ(deploy::parse(overseated.data(), overseated.size(), read), deploy::Status::corrupt);
 }
 
 }  // namespace

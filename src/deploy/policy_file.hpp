@@ -47,8 +47,8 @@ inline const char* describe(Status s) {
 inline constexpr char kMagic[4] = {'F', 'F', 'R', 'P'};
 /// Version 2 added the base controller, version 3 the greedy law's loaded gain, version 4
 /// its speed lead, version 5 its approach gain, version 6 its closing cap, version 7 its
-/// loaded hold, version 8 the hold's share on the target parent; older files are still read, the constants they lack being the law's own (no
-/// base in version 1).
+/// loaded hold, version 8 the hold's share on the target parent; older files are still read,
+/// the constants they lack being the law's own (no base in version 1).
 inline constexpr std::uint32_t kVersion = 8;
 /// Sizes beyond these are refused as corrupt before anything is allocated.
 inline constexpr std::uint32_t kMaxWidth = 1u << 16;
